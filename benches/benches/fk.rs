@@ -1,0 +1,8 @@
+//! Criterion bench `fk` (not yet written).
+
+use criterion::{criterion_group, criterion_main, Criterion};
+
+fn bench(_c: &mut Criterion) {}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
