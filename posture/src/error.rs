@@ -89,6 +89,70 @@ pub enum Error {
         /// What was wrong.
         reason: String,
     },
+    /// A BVH hierarchy that lacks a bone the 16-joint mapping needs.
+    #[error("{path}: BVH skeleton cannot be mapped to the 16 joints: {reason}")]
+    BvhBones {
+        /// The BVH file (or `<memory>`).
+        path: PathBuf,
+        /// Which bone is missing or unusable.
+        reason: String,
+    },
+    /// A depth image (file or frame to write) whose size is not the required one.
+    #[error("{path}: image is {width}x{height}, expected {expected_width}x{expected_height}")]
+    FrameSize {
+        /// The PNG file (read or to be written).
+        path: PathBuf,
+        /// Its width.
+        width: u32,
+        /// Its height.
+        height: u32,
+        /// The required width (from the intrinsics).
+        expected_width: u32,
+        /// The required height.
+        expected_height: u32,
+    },
+    /// A file or folder that breaks the sequence format in a way not covered
+    /// by a more specific variant (invalid intrinsics values, a misnamed
+    /// frame, an output folder that already holds a sequence, ...).
+    #[error("{path}: {reason}")]
+    Format {
+        /// The file or folder.
+        path: PathBuf,
+        /// What was wrong.
+        reason: String,
+    },
+    /// A frame index past the end of a sequence.
+    #[error("frame {index} out of range: the sequence has {frame_count} frames")]
+    FrameIndex {
+        /// The index asked for.
+        index: usize,
+        /// The number of frames.
+        frame_count: usize,
+    },
+    /// Fewer input points than an estimator needs (e.g. an empty frame).
+    #[error("{what}: {got} points, at least {needed} needed")]
+    TooFewPoints {
+        /// What the points were for.
+        what: &'static str,
+        /// How many (finite) points were given.
+        got: usize,
+        /// How many are needed.
+        needed: usize,
+    },
+    /// No plane in the cloud qualifies as the floor: none is both near the
+    /// expected up direction and large enough.
+    #[error(
+        "no floor visible: the largest plane within {max_tilt_deg} deg of up holds \
+         {best_share:.3} of the points, at least {required_share:.3} needed"
+    )]
+    NoFloor {
+        /// Share of the points on the largest horizontal-ish plane found (0 if none).
+        best_share: f32,
+        /// The required share (`FloorParams::min_inlier_share`).
+        required_share: f32,
+        /// The allowed tilt from the expected up direction, degrees.
+        max_tilt_deg: f32,
+    },
     /// The kinematic model was rejected.
     #[error(transparent)]
     Skeleton(#[from] dh_skeleton::Error),

@@ -1,0 +1,87 @@
+//! 16-bit greyscale PNG depth images, read and written with the `png` crate
+//! (image-rs), the reference pure-Rust PNG codec.
+
+use std::fs::File;
+use std::io::{BufReader, BufWriter};
+use std::path::Path;
+
+use crate::{DepthImage, Error};
+
+fn png_error(path: &Path, reason: impl Into<String>) -> Error {
+    Error::Png {
+        path: path.to_path_buf(),
+        reason: reason.into(),
+    }
+}
+
+/// Reads a depth frame: a 16-bit greyscale PNG (0 = no reading), any size.
+///
+/// Any other kind of PNG (8-bit, RGB, palette, with an alpha channel) is an
+/// [`Error::Png`] naming the file and what it holds; a missing or unreadable
+/// file is an [`Error::Io`]. Interlaced files are accepted; of an animated PNG
+/// only the default image is read.
+pub fn read_depth_png(path: &Path) -> Result<DepthImage, Error> {
+    let file = File::open(path).map_err(|e| Error::io(path, e))?;
+    let decoder = png::Decoder::new(BufReader::new(file));
+    let mut reader = decoder
+        .read_info()
+        .map_err(|e| png_error(path, e.to_string()))?;
+    let (color, depth) = {
+        let info = reader.info();
+        (info.color_type, info.bit_depth)
+    };
+    if color != png::ColorType::Grayscale || depth != png::BitDepth::Sixteen {
+        return Err(png_error(
+            path,
+            format!(
+                "not a 16-bit greyscale depth image: it is {}-bit {color:?}",
+                depth as u8
+            ),
+        ));
+    }
+    let size = reader
+        .output_buffer_size()
+        .ok_or_else(|| png_error(path, "image too large to decode"))?;
+    let mut buf = vec![0u8; size];
+    let frame = reader
+        .next_frame(&mut buf)
+        .map_err(|e| png_error(path, e.to_string()))?;
+    let (width, height) = (frame.width, frame.height);
+    let bytes = &buf[..frame.buffer_size()];
+    let row_bytes = frame.line_size;
+    let mut data = Vec::with_capacity(width as usize * height as usize);
+    for row in bytes.chunks_exact(row_bytes).take(height as usize) {
+        data.extend(
+            row[..width as usize * 2]
+                .chunks_exact(2)
+                .map(|b| u16::from_be_bytes([b[0], b[1]])),
+        );
+    }
+    DepthImage::new(width, height, data).map_err(|_| png_error(path, "truncated image data"))
+}
+
+/// Writes a depth frame as a 16-bit greyscale PNG (fast DEFLATE setting:
+/// depth frames are written far more often than they are archived).
+pub fn write_depth_png(path: &Path, img: &DepthImage) -> Result<(), Error> {
+    let file = File::create(path).map_err(|e| Error::io(path, e))?;
+    let mut encoder = png::Encoder::new(BufWriter::new(file), img.width(), img.height());
+    encoder.set_color(png::ColorType::Grayscale);
+    encoder.set_depth(png::BitDepth::Sixteen);
+    encoder.set_compression(png::Compression::Fast);
+    let mut writer = encoder.write_header().map_err(|e| encode_error(path, e))?;
+    let mut bytes = Vec::with_capacity(img.data().len() * 2);
+    for v in img.data() {
+        bytes.extend_from_slice(&v.to_be_bytes());
+    }
+    writer
+        .write_image_data(&bytes)
+        .map_err(|e| encode_error(path, e))?;
+    writer.finish().map_err(|e| encode_error(path, e))
+}
+
+fn encode_error(path: &Path, e: png::EncodingError) -> Error {
+    match e {
+        png::EncodingError::IoError(io) => Error::io(path, io),
+        other => png_error(path, other.to_string()),
+    }
+}
