@@ -1,0 +1,244 @@
+//! Dense node and edge storage with generational handles.
+//!
+//! Live nodes occupy the dense indices `0..len`; removing a node moves the
+//! last one into its place (so the hot loops never skip holes). Public
+//! [`NodeId`](crate::NodeId)s go through a slot table with generation counts,
+//! so a handle to a removed node fails safely instead of naming another.
+//! Edges are dense too, each node keeps an adjacency list of
+//! `(neighbour, edge)` pairs.
+
+/// A neighbour entry: the other node and the edge's index.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Adj {
+    pub node: u32,
+    pub edge: u32,
+}
+
+/// An edge between two dense node indices, with its age.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Edge {
+    pub a: u32,
+    pub b: u32,
+    pub age: u32,
+}
+
+impl Edge {
+    fn other(&self, n: u32) -> u32 {
+        if self.a == n {
+            self.b
+        } else {
+            self.a
+        }
+    }
+}
+
+/// Slot table entry: where a handle's node lives now, and its generation.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Slot {
+    pub dense: u32,
+    pub generation: u32,
+}
+
+pub(crate) const FREE: u32 = u32::MAX;
+
+/// The graph: node attributes in parallel arrays, coordinates per axis.
+#[derive(Debug, Clone)]
+pub(crate) struct Graph<const D: usize> {
+    /// `coords[j][i]`: coordinate `j` of node `i` (structure of arrays).
+    pub coords: [Vec<f32>; D],
+    /// Stored (lazily scaled) error of each node.
+    pub error: Vec<f64>,
+    /// Stored (lazily scaled) utility of each node.
+    pub utility: Vec<f64>,
+    pub adj: Vec<Vec<Adj>>,
+    pub slot_of: Vec<u32>,
+    pub slots: Vec<Slot>,
+    pub free_slots: Vec<u32>,
+    pub edges: Vec<Edge>,
+}
+
+impl<const D: usize> Graph<D> {
+    pub fn new() -> Self {
+        Graph {
+            coords: std::array::from_fn(|_| Vec::new()),
+            error: Vec::new(),
+            utility: Vec::new(),
+            adj: Vec::new(),
+            slot_of: Vec::new(),
+            slots: Vec::new(),
+            free_slots: Vec::new(),
+            edges: Vec::new(),
+        }
+    }
+
+    #[inline]
+    pub fn len(&self) -> usize {
+        self.error.len()
+    }
+
+    #[inline]
+    pub fn position(&self, i: u32) -> [f32; D] {
+        std::array::from_fn(|j| self.coords[j][i as usize])
+    }
+
+    /// Appends a node; returns its dense index.
+    pub fn add_node(&mut self, pos: &[f32; D], error: f64, utility: f64) -> u32 {
+        let i = self.len() as u32;
+        for j in 0..D {
+            self.coords[j].push(pos[j]);
+        }
+        self.error.push(error);
+        self.utility.push(utility);
+        self.adj.push(Vec::new());
+        let slot = match self.free_slots.pop() {
+            Some(s) => {
+                self.slots[s as usize].dense = i;
+                s
+            }
+            None => {
+                self.slots.push(Slot {
+                    dense: i,
+                    generation: 0,
+                });
+                (self.slots.len() - 1) as u32
+            }
+        };
+        self.slot_of.push(slot);
+        i
+    }
+
+    /// Index of the edge between `a` and `b`, if any.
+    #[inline]
+    pub fn find_edge(&self, a: u32, b: u32) -> Option<u32> {
+        let (x, y) = if self.adj[a as usize].len() <= self.adj[b as usize].len() {
+            (a, b)
+        } else {
+            (b, a)
+        };
+        self.adj[x as usize]
+            .iter()
+            .find(|e| e.node == y)
+            .map(|e| e.edge)
+    }
+
+    /// Adds an edge of age 0 (the caller checks it does not exist yet).
+    pub fn add_edge(&mut self, a: u32, b: u32) -> u32 {
+        let e = self.edges.len() as u32;
+        self.edges.push(Edge { a, b, age: 0 });
+        self.adj[a as usize].push(Adj { node: b, edge: e });
+        self.adj[b as usize].push(Adj { node: a, edge: e });
+        e
+    }
+
+    /// Removes edge `e`, moving the last edge into its index.
+    pub fn remove_edge(&mut self, e: u32) {
+        let Edge { a, b, .. } = self.edges[e as usize];
+        remove_adj(&mut self.adj[a as usize], e);
+        remove_adj(&mut self.adj[b as usize], e);
+        let last = (self.edges.len() - 1) as u32;
+        self.edges.swap_remove(e as usize);
+        if e != last {
+            let Edge { a, b, .. } = self.edges[e as usize];
+            for n in [a, b] {
+                if let Some(entry) = self.adj[n as usize].iter_mut().find(|x| x.edge == last) {
+                    entry.edge = e;
+                }
+            }
+        }
+    }
+
+    /// Removes node `i`, which must have no edges left. The last node moves
+    /// into index `i`; returns the index it moved from, if one moved.
+    pub fn remove_isolated_node(&mut self, i: u32) -> Option<u32> {
+        debug_assert!(self.adj[i as usize].is_empty());
+        let last = (self.len() - 1) as u32;
+        let slot = self.slot_of[i as usize];
+        let s = &mut self.slots[slot as usize];
+        s.dense = FREE;
+        s.generation = s.generation.wrapping_add(1);
+        self.free_slots.push(slot);
+        for j in 0..D {
+            self.coords[j].swap_remove(i as usize);
+        }
+        self.error.swap_remove(i as usize);
+        self.utility.swap_remove(i as usize);
+        self.adj.swap_remove(i as usize);
+        self.slot_of.swap_remove(i as usize);
+        if i == last {
+            return None;
+        }
+        // `last` now lives at `i`: rename it in its edges and neighbours.
+        self.slots[self.slot_of[i as usize] as usize].dense = i;
+        for k in 0..self.adj[i as usize].len() {
+            let Adj { node, edge } = self.adj[i as usize][k];
+            let ed = &mut self.edges[edge as usize];
+            if ed.a == last {
+                ed.a = i;
+            } else {
+                ed.b = i;
+            }
+            if let Some(entry) = self.adj[node as usize].iter_mut().find(|x| x.edge == edge) {
+                entry.node = i;
+            }
+        }
+        Some(last)
+    }
+
+    /// The other end of edge `e` seen from `n`.
+    #[allow(dead_code)]
+    pub fn other(&self, e: u32, n: u32) -> u32 {
+        self.edges[e as usize].other(n)
+    }
+}
+
+fn remove_adj(list: &mut Vec<Adj>, e: u32) {
+    if let Some(k) = list.iter().position(|x| x.edge == e) {
+        list.swap_remove(k);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn consistent<const D: usize>(g: &Graph<D>) {
+        for (e, ed) in g.edges.iter().enumerate() {
+            assert!(g.adj[ed.a as usize].contains(&Adj {
+                node: ed.b,
+                edge: e as u32
+            }));
+            assert!(g.adj[ed.b as usize].contains(&Adj {
+                node: ed.a,
+                edge: e as u32
+            }));
+        }
+        let total: usize = g.adj.iter().map(Vec::len).sum();
+        assert_eq!(total, 2 * g.edges.len());
+        for (i, &s) in g.slot_of.iter().enumerate() {
+            assert_eq!(g.slots[s as usize].dense, i as u32);
+        }
+    }
+
+    #[test]
+    fn removal_keeps_everything_consistent() {
+        let mut g = Graph::<2>::new();
+        for k in 0..5 {
+            g.add_node(&[k as f32, 0.0], k as f64, 0.0);
+        }
+        g.add_edge(0, 1);
+        g.add_edge(1, 4);
+        g.add_edge(4, 3);
+        g.add_edge(2, 3);
+        consistent(&g);
+        let e = g.find_edge(0, 1).unwrap();
+        g.remove_edge(e);
+        consistent(&g);
+        assert_eq!(g.remove_isolated_node(0), Some(4));
+        consistent(&g);
+        // the old node 4 (x = 4) now sits at index 0 with its edges
+        assert_eq!(g.position(0), [4.0, 0.0]);
+        assert!(g.find_edge(0, 1).is_some());
+        assert!(g.find_edge(0, 3).is_some());
+        assert_eq!(g.len(), 4);
+    }
+}

@@ -1,0 +1,71 @@
+//! Exact nearest and second-nearest node search (paper eqs. 1-2).
+//!
+//! Distances are weighted squared Euclidean, `sum_j (w_j (p_j - v_j))^2`,
+//! summed from 0 in coordinate order so that every back end computes the
+//! bit-identical value. Ties are broken by the smaller dense node index, so
+//! every back end returns the identical pair.
+
+pub(crate) mod grid;
+pub(crate) mod linear;
+
+/// The two nearest nodes and their weighted squared distances. With a
+/// single node, `i2 == u32::MAX` and `d2 == f32::INFINITY`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Nearest2 {
+    pub i1: u32,
+    pub d1: f32,
+    pub i2: u32,
+    pub d2: f32,
+}
+
+impl Nearest2 {
+    #[inline]
+    pub fn empty() -> Self {
+        Nearest2 {
+            i1: u32::MAX,
+            d1: f32::INFINITY,
+            i2: u32::MAX,
+            d2: f32::INFINITY,
+        }
+    }
+
+    /// Offers a candidate visited in increasing index order.
+    #[inline(always)]
+    pub fn offer_in_order(&mut self, d: f32, i: u32) {
+        if d < self.d1 {
+            self.i2 = self.i1;
+            self.d2 = self.d1;
+            self.i1 = i;
+            self.d1 = d;
+        } else if d < self.d2 {
+            self.i2 = i;
+            self.d2 = d;
+        }
+    }
+
+    /// Offers a candidate visited in any order: compares `(d, i)` pairs.
+    #[inline(always)]
+    pub fn offer_any(&mut self, d: f32, i: u32) {
+        if d < self.d1 || (d == self.d1 && i < self.i1) {
+            self.i2 = self.i1;
+            self.d2 = self.d1;
+            self.i1 = i;
+            self.d1 = d;
+        } else if d < self.d2 || (d == self.d2 && i < self.i2) {
+            self.i2 = i;
+            self.d2 = d;
+        }
+    }
+}
+
+/// Weighted squared distance of one point; the reference form every back
+/// end reproduces bit for bit.
+#[inline(always)]
+pub(crate) fn dist_sq<const D: usize>(v: &[f32; D], p: &[f32; D], w: &[f32; D]) -> f32 {
+    let mut s = 0.0f32;
+    for j in 0..D {
+        let t = w[j] * (p[j] - v[j]);
+        s += t * t;
+    }
+    s
+}
