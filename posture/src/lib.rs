@@ -6,6 +6,7 @@
 //! optimisation (crate [`pso`]).
 
 mod camera;
+mod condition;
 mod depth;
 mod error;
 mod label;
@@ -14,6 +15,11 @@ mod sequence;
 mod skeleton;
 
 pub use camera::Intrinsics;
+pub use condition::{
+    estimate_floor, estimate_floor_seeded, Classification, CloudSummary, FallConfirmation,
+    FallDetector, FallEvent, FallParams, FallSource, FloorEstimate, FloorParams, Observation,
+    PostureFeatures, PostureRules,
+};
 pub use depth::DepthImage;
 pub use dh_skeleton::Joint;
 pub use error::Error;

@@ -1,0 +1,517 @@
+//! Fall detection: a state machine over time on the height of the top of the
+//! body above the floor.
+//!
+//! A fall, as the depth-camera fall detectors define it (Rougier et al.
+//! 2011; Mastorakis & Makris 2014; Kepski & Kwolek 2014; Stone & Skubic
+//! 2015), is
+//!
+//! 1. a **fast descent**: the downward speed of the top of the body (the
+//!    head joint, or the top of the foreground cloud) reaches
+//!    [`FallParams::fall_speed`]; the speed is the Theil–Sen slope over
+//!    [`FallParams::velocity_window_s`], so one or two jittery frames cannot
+//!    fake or hide it. The **onset** is traced back to the last frame before
+//!    the descent at which the body was still at its height (within
+//!    [`FallParams::onset_tolerance`]);
+//! 2. that **ends on the floor**: within [`FallParams::max_fall_duration_s`]
+//!    of the onset, the body is low (a lying label or the hip joint below
+//!    [`FallParams::near_floor_hip`]; for the cloud, its top below
+//!    [`FallParams::near_floor_top`], its centroid below
+//!    [`FallParams::near_floor_centroid`], or a lying shape) having dropped
+//!    at least [`FallParams::min_drop`]; a descent that
+//!    slows below [`FallParams::stop_speed`] before that (sitting down, a
+//!    stoop, a squat) is no fall;
+//! 3. **followed by staying down**: low, and not rising faster than
+//!    [`FallParams::rise_speed`], for [`FallParams::confirm_time_s`]. The
+//!    event is raised then ([`FallConfirmation::OnFloor`]).
+//!
+//! Controlled lowering never raises it: sitting down moves the head at
+//! 0.3–0.6 m/s and lying down slowly at less, below the fall speed, and
+//! bending or squatting fast ends with the body above the floor.
+//!
+//! The skeleton and the cloud feed two such machines; the first to confirm
+//! raises the event, so a tracker that loses the person during the fall (the
+//! usual failure) is covered by the cloud. A skeleton is used only when it
+//! is plausible (finite, a sane stature, inside the height range, and near
+//! the cloud's top when there is one). When both sources are lost for
+//! [`FallParams::lost_time_s`] during a fall in progress, the event is
+//! raised as [`FallConfirmation::Lost`]: the person vanished mid-fall (behind
+//! furniture, out of the field of view). [`FallDetector::finish`] reports a
+//! fall still in progress when a recording ends ([`FallConfirmation::EndOfStream`]).
+//!
+//! Timing: the alert comes `confirm_time_s` after the body reaches the low
+//! zone, which the head enters about 0.1 s before impact. A fall from
+//! standing takes 0.5–1 s from onset to impact, so the default 0.3 s keeps
+//! the alert within about 1 s of onset for most falls; shorten it for earlier
+//! alerts at the price of alarms on someone who drops fast to the floor and
+//! gets straight up.
+
+use super::track::{Sample, Track};
+use super::{CloudSummary, PostureRules};
+use crate::{Error, Label, Plane, Skeleton};
+
+/// Parameters of the [`FallDetector`]; times in seconds, heights in metres,
+/// speeds in metres a second.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FallParams {
+    /// Frame rate of the frame numbers given to [`FallDetector::update`]
+    /// (default 30, Kinect).
+    pub fps: f32,
+    /// Window of the vertical speed estimate (default 0.2 s, 7 frames at 30
+    /// fps): short against the 0.3–0.5 s a fall takes to gain speed, long
+    /// enough for a robust slope.
+    pub velocity_window_s: f32,
+    /// Downward speed of the top of the body that starts a fall (default 1.3
+    /// m/s): Bourke et al. (2008) separated falls from all daily activities
+    /// with a 1.3 m/s threshold on the vertical trunk velocity, reached on
+    /// average 323 ms before impact; Wu (2000) found fall velocities 2–3 times
+    /// those of sitting down or lying down (0.3–0.6 m/s).
+    pub fall_speed: f32,
+    /// Downward speed below which a descent that has not reached the floor
+    /// counts as ended (default 0.3 m/s).
+    pub stop_speed: f32,
+    /// The onset is the last frame with the top within this of its highest
+    /// before the descent (default 0.05 m, above depth noise at 4 m).
+    pub onset_tolerance: f32,
+    /// Longest time from onset to reaching the floor (default 1.5 s; falls
+    /// from standing reach the floor in 0.5–1 s).
+    pub max_fall_duration_s: f32,
+    /// Least drop of the top from onset to the floor phase (default 0.4 m):
+    /// someone already on the floor who rolls over does not "fall".
+    pub min_drop: f32,
+    /// Cloud top at or below which the body is on the floor (default 0.7 m:
+    /// lying on the side, the shoulder is at most about 0.45 m up; a squat
+    /// or a deep stoop keeps the top of the body above 0.9 m).
+    pub near_floor_top: f32,
+    /// Hip joint height at or below which the skeleton is on the floor
+    /// (default 0.2 m: sitting or lying on the floor, the hip joint centre is
+    /// about 0.1 m up; in a deep squat it stays above 0.25 m, on a chair
+    /// about 0.5 m).
+    pub near_floor_hip: f32,
+    /// Cloud centroid height at or below which the body is on the floor
+    /// (default 0.35 m: about 0.3 m sitting on the floor with the legs out,
+    /// 0.15–0.25 m lying, 0.5 m squatting, 0.9 m standing).
+    pub near_floor_centroid: f32,
+    /// Cloud aspect (horizontal over vertical extent) at or above which the
+    /// cloud is lying-shaped (default 1.5; standing 0.3–0.6, lying above 2).
+    pub lying_aspect: f32,
+    /// Highest cloud top for which a lying-shaped cloud counts as on the floor
+    /// (default 1.0 m; a bed is about 0.5 m high).
+    pub lying_max_top: f32,
+    /// Time on the floor, not rising, that confirms a fall (default 0.3 s).
+    pub confirm_time_s: f32,
+    /// Upward speed of the top that counts as getting up: such frames do not
+    /// count towards the confirmation (default 0.3 m/s).
+    pub rise_speed: f32,
+    /// Time without any observation after which a fall in progress is raised
+    /// as [`FallConfirmation::Lost`], and a source's floor phase is dropped
+    /// (default 0.5 s).
+    pub lost_time_s: f32,
+    /// Largest gap between the skeleton's head height and the cloud's top for
+    /// the skeleton to count as plausible, when both are given (default 0.6
+    /// m: an arm raised above the head, or a knee above a lying head).
+    pub skeleton_cloud_tolerance: f32,
+    /// The posture rules; a skeleton labelled [`Label::Lying`] is on the floor.
+    pub rules: PostureRules,
+}
+
+impl Default for FallParams {
+    fn default() -> Self {
+        FallParams {
+            fps: 30.0,
+            velocity_window_s: 0.2,
+            fall_speed: 1.3,
+            stop_speed: 0.3,
+            onset_tolerance: 0.05,
+            max_fall_duration_s: 1.5,
+            min_drop: 0.4,
+            near_floor_top: 0.7,
+            near_floor_hip: 0.2,
+            near_floor_centroid: 0.35,
+            lying_aspect: 1.5,
+            lying_max_top: 1.0,
+            confirm_time_s: 0.3,
+            rise_speed: 0.3,
+            lost_time_s: 0.5,
+            skeleton_cloud_tolerance: 0.6,
+            rules: PostureRules::default(),
+        }
+    }
+}
+
+impl FallParams {
+    /// Checks every field; the error names the first bad one.
+    pub fn validate(&self) -> Result<(), Error> {
+        let positive = [
+            ("fps", self.fps),
+            ("velocity_window_s", self.velocity_window_s),
+            ("fall_speed", self.fall_speed),
+            ("stop_speed", self.stop_speed),
+            ("onset_tolerance", self.onset_tolerance),
+            ("max_fall_duration_s", self.max_fall_duration_s),
+            ("min_drop", self.min_drop),
+            ("near_floor_top", self.near_floor_top),
+            ("near_floor_hip", self.near_floor_hip),
+            ("near_floor_centroid", self.near_floor_centroid),
+            ("lying_aspect", self.lying_aspect),
+            ("lying_max_top", self.lying_max_top),
+            ("rise_speed", self.rise_speed),
+            ("lost_time_s", self.lost_time_s),
+            ("skeleton_cloud_tolerance", self.skeleton_cloud_tolerance),
+        ];
+        for (name, v) in positive {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(Error::InvalidParameter {
+                    name,
+                    reason: format!("must be finite and positive, got {v}"),
+                });
+            }
+        }
+        if !(self.confirm_time_s.is_finite() && self.confirm_time_s >= 0.0) {
+            return Err(Error::InvalidParameter {
+                name: "confirm_time_s",
+                reason: format!(
+                    "must be finite and non-negative, got {}",
+                    self.confirm_time_s
+                ),
+            });
+        }
+        if self.stop_speed >= self.fall_speed {
+            return Err(Error::InvalidParameter {
+                name: "stop_speed",
+                reason: format!(
+                    "must be below fall_speed ({}), got {}",
+                    self.fall_speed, self.stop_speed
+                ),
+            });
+        }
+        if self.frames(self.velocity_window_s) < 2 {
+            return Err(Error::InvalidParameter {
+                name: "velocity_window_s",
+                reason: format!(
+                    "must span at least 2 frames at {} fps, got {} s",
+                    self.fps, self.velocity_window_s
+                ),
+            });
+        }
+        self.rules.validate()
+    }
+
+    /// A duration in whole frames (rounded).
+    fn frames(&self, seconds: f32) -> usize {
+        (seconds * self.fps).round() as usize
+    }
+}
+
+/// The parameters' durations in frames.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct FrameCounts {
+    pub velocity_window: usize,
+    pub max_fall: usize,
+    pub confirm: usize,
+    pub lost: usize,
+    /// Samples older than this many frames are dropped.
+    pub history: usize,
+}
+
+/// One frame's input to the [`FallDetector`].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Observation {
+    /// The tracked skeleton, `None` when the tracker has lost the person.
+    pub skeleton: Option<Skeleton>,
+    /// The person's foreground cloud summarised against the floor, `None`
+    /// when there is no foreground.
+    pub cloud: Option<CloudSummary>,
+    /// The floor plane, needed to use the skeleton (the cloud summary already
+    /// holds heights).
+    pub floor: Option<Plane>,
+}
+
+/// Which source raised a fall event.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum FallSource {
+    /// The tracked skeleton (head height, hip height, posture label).
+    Skeleton,
+    /// The foreground cloud summary (top, centroid, aspect).
+    Cloud,
+}
+
+/// What confirmed a fall event.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum FallConfirmation {
+    /// Fast descent, then on the floor for the confirmation time: the normal
+    /// case.
+    OnFloor,
+    /// Fast descent, then the person was lost (no skeleton, no cloud) for
+    /// [`FallParams::lost_time_s`].
+    Lost,
+    /// The recording ended during a fall in progress ([`FallDetector::finish`]).
+    EndOfStream,
+}
+
+/// A detected fall.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FallEvent {
+    /// The frame at which the fast descent started.
+    pub onset_frame: usize,
+    /// The frame at which the fall was confirmed (the alert).
+    pub confirm_frame: usize,
+    /// What confirmed it.
+    pub confirmation: FallConfirmation,
+    /// The source whose measurements raised it.
+    pub source: FallSource,
+    /// Highest downward speed of the top of the body seen, m/s.
+    pub peak_speed: f32,
+    /// Drop of the top of the body from onset, metres.
+    pub drop: f32,
+}
+
+/// The fall state machine (see the [module documentation](self)). Feed it
+/// every frame in order with [`FallDetector::update`].
+#[derive(Debug, Clone)]
+pub struct FallDetector {
+    params: FallParams,
+    frames: FrameCounts,
+    skeleton: Track,
+    cloud: Track,
+    last_frame: Option<usize>,
+    last_observed: Option<usize>,
+}
+
+impl FallDetector {
+    /// A detector with validated parameters.
+    pub fn new(params: FallParams) -> Result<Self, Error> {
+        params.validate()?;
+        let velocity_window = params.frames(params.velocity_window_s);
+        let max_fall = params.frames(params.max_fall_duration_s);
+        let frames = FrameCounts {
+            velocity_window,
+            max_fall,
+            confirm: params.frames(params.confirm_time_s),
+            lost: params.frames(params.lost_time_s).max(1),
+            history: max_fall + velocity_window + 5,
+        };
+        Ok(FallDetector {
+            params,
+            frames,
+            skeleton: Track::new(FallSource::Skeleton),
+            cloud: Track::new(FallSource::Cloud),
+            last_frame: None,
+            last_observed: None,
+        })
+    }
+
+    /// The parameters.
+    #[must_use]
+    pub fn params(&self) -> &FallParams {
+        &self.params
+    }
+
+    /// Whether a fall is in progress: a fast descent seen and neither
+    /// confirmed nor cleared yet.
+    #[must_use]
+    pub fn in_progress(&self) -> bool {
+        self.skeleton.active() || self.cloud.active()
+    }
+
+    /// Processes one frame. Frame numbers must increase (gaps are fine: a
+    /// dropped frame); a frame not after the previous one is ignored. Returns
+    /// the fall confirmed at this frame, if any; after an event, a new one
+    /// needs the body to be seen off the floor first.
+    pub fn update(&mut self, frame: usize, observation: &Observation) -> Option<FallEvent> {
+        if self.last_frame.is_some_and(|last| frame <= last) {
+            return None;
+        }
+        self.last_frame = Some(frame);
+        let skeleton = self.skeleton_sample(frame, observation);
+        let cloud = observation
+            .cloud
+            .filter(|c| c.top_height.is_finite())
+            .map(|c| Sample {
+                frame,
+                top: c.top_height,
+                low: self.cloud_low(&c),
+            });
+        if skeleton.is_none() && cloud.is_none() {
+            let lost = self
+                .last_observed
+                .is_some_and(|l| frame - l >= self.frames.lost);
+            if lost && self.in_progress() {
+                let event = self.earliest_pending(frame, FallConfirmation::Lost);
+                self.skeleton.reset_after_event();
+                self.cloud.reset_after_event();
+                return event;
+            }
+            self.skeleton.expire(frame, &self.frames);
+            self.cloud.expire(frame, &self.frames);
+            return None;
+        }
+        self.last_observed = Some(frame);
+        let mut event = None;
+        for (track, sample) in [(&mut self.skeleton, skeleton), (&mut self.cloud, cloud)] {
+            match sample {
+                Some(s) => {
+                    let e = track.push(s, &self.params, &self.frames);
+                    event = event.or(e);
+                }
+                None => track.expire(frame, &self.frames),
+            }
+        }
+        if event.is_some() {
+            self.skeleton.reset_after_event();
+            self.cloud.reset_after_event();
+        }
+        event
+    }
+
+    /// Ends the recording: a fall still in progress (fast descent seen, not
+    /// yet confirmed or cleared) is reported as [`FallConfirmation::EndOfStream`]
+    /// at the last frame given. The detector then starts afresh.
+    pub fn finish(&mut self) -> Option<FallEvent> {
+        let frame = self.last_frame?;
+        let event = self.earliest_pending(frame, FallConfirmation::EndOfStream);
+        self.skeleton = Track::new(FallSource::Skeleton);
+        self.cloud = Track::new(FallSource::Cloud);
+        self.last_frame = None;
+        self.last_observed = None;
+        event
+    }
+
+    /// The pending event of the fall in progress with the earliest onset.
+    fn earliest_pending(&self, frame: usize, confirmation: FallConfirmation) -> Option<FallEvent> {
+        let a = self.skeleton.pending_event(frame, confirmation);
+        let b = self.cloud.pending_event(frame, confirmation);
+        match (a, b) {
+            (Some(a), Some(b)) => Some(if b.onset_frame < a.onset_frame { b } else { a }),
+            (a, b) => a.or(b),
+        }
+    }
+
+    /// The skeleton's sample, if the skeleton is given, the floor known and
+    /// the skeleton plausible.
+    fn skeleton_sample(&self, frame: usize, obs: &Observation) -> Option<Sample> {
+        let (s, floor) = (obs.skeleton.as_ref()?, obs.floor.as_ref()?);
+        if !s.joints.iter().all(|j| j.is_finite()) {
+            return None;
+        }
+        let f = self.params.rules.features(s, floor);
+        if !f.body_height_measured {
+            return None; // segment lengths no human has
+        }
+        let heights_ok = s.joints.iter().all(|j| {
+            let h = floor.height(*j);
+            (-0.3..=f.body_height + 0.5).contains(&h)
+        });
+        let near_cloud = obs.cloud.is_none_or(|c| {
+            (f.head_height - c.top_height).abs() <= self.params.skeleton_cloud_tolerance
+        });
+        if !(heights_ok && near_cloud) {
+            return None;
+        }
+        let p = &self.params;
+        let low = f.hip_height <= p.near_floor_hip || p.rules.label(&f) == Label::Lying;
+        Some(Sample {
+            frame,
+            top: f.head_height,
+            low,
+        })
+    }
+
+    /// Whether a cloud is on the floor.
+    fn cloud_low(&self, c: &CloudSummary) -> bool {
+        let p = &self.params;
+        c.top_height <= p.near_floor_top
+            || c.centroid_height <= p.near_floor_centroid
+            || (c.aspect >= p.lying_aspect && c.top_height <= p.lying_max_top)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cloud(top: f32) -> Observation {
+        let centroid_height = top * 0.55;
+        Observation {
+            skeleton: None,
+            cloud: Some(CloudSummary {
+                point_count: 1000,
+                top_height: top,
+                bottom_height: 0.0,
+                centroid_height,
+                centroid: glam::Vec3::ZERO,
+                vertical_extent: top,
+                horizontal_extent: 0.5,
+                aspect: 0.5 / top.max(0.05),
+            }),
+            floor: None,
+        }
+    }
+
+    #[test]
+    fn invalid_params_are_rejected() {
+        assert!(FallDetector::new(FallParams::default()).is_ok());
+        for bad in [
+            FallParams {
+                fps: 0.0,
+                ..FallParams::default()
+            },
+            FallParams {
+                fall_speed: f32::NAN,
+                ..FallParams::default()
+            },
+            FallParams {
+                stop_speed: 2.0,
+                ..FallParams::default()
+            },
+            FallParams {
+                confirm_time_s: -1.0,
+                ..FallParams::default()
+            },
+            FallParams {
+                velocity_window_s: 0.01,
+                ..FallParams::default()
+            },
+        ] {
+            assert!(
+                matches!(FallDetector::new(bad), Err(Error::InvalidParameter { .. })),
+                "{bad:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn repeated_frames_are_ignored_and_finish_resets() {
+        let mut d = FallDetector::new(FallParams::default()).unwrap();
+        assert!(d.finish().is_none(), "nothing seen");
+        for f in 0..10 {
+            assert!(d.update(f, &cloud(1.7)).is_none());
+        }
+        assert!(d.update(5, &cloud(0.2)).is_none());
+        assert!(!d.in_progress());
+        assert!(d.finish().is_none());
+    }
+
+    #[test]
+    fn lost_during_a_fall_raises_it() {
+        let mut d = FallDetector::new(FallParams::default()).unwrap();
+        for f in 0..30 {
+            assert!(d.update(f, &cloud(1.7)).is_none());
+        }
+        // 2.4 m/s down for 10 frames, then nothing is seen
+        for f in 30..40 {
+            assert!(d.update(f, &cloud(1.7 - 0.08 * (f - 29) as f32)).is_none());
+        }
+        assert!(d.in_progress());
+        let mut event = None;
+        for f in 40..60 {
+            if let Some(e) = d.update(f, &Observation::default()) {
+                event = Some((f, e));
+                break;
+            }
+        }
+        let (f, e) = event.expect("a lost-during-fall event");
+        assert_eq!(e.confirmation, FallConfirmation::Lost);
+        assert_eq!(f, 39 + 15, "0.5 s at 30 fps after the last observation");
+        assert_eq!(e.onset_frame, 29);
+    }
+}
