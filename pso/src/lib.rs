@@ -62,6 +62,7 @@ mod params;
 mod problem;
 mod result;
 mod solver;
+mod stream;
 mod swarm;
 
 pub use bounds::Bounds;

@@ -5,10 +5,8 @@
 use rand::Rng;
 
 use crate::params::{Boundary, Topology, VelocityLimit};
+use crate::stream::{unit_high, unit_low, Stream};
 use crate::{Bounds, Control, Init, IterationInfo, PsoError, PsoParams, PsoResult, Termination};
-
-/// `2^-32`: turns a 32-bit integer into a uniform in `[0, 1)`.
-const INV_2_32: f64 = 1.0 / 4_294_967_296.0;
 
 /// Resolves the velocity limit to absolute per-dimension values.
 fn resolve_vmax(limit: &VelocityLimit, bounds: &Bounds) -> Result<Vec<f64>, PsoError> {
@@ -47,18 +45,6 @@ fn draw_initial<R: Rng + ?Sized>(init: &Init<'_>, bounds: &Bounds, rng: &mut R, 
     }
 }
 
-/// Fills `r1` and `r2` with uniforms in `[0, 1)`, two 32-bit halves of each
-/// `next_u64` (32 bits of resolution are plenty for an attraction weight and
-/// halve the generator's share of the loop).
-#[inline]
-fn fill_uniform_pairs<R: Rng + ?Sized>(rng: &mut R, r1: &mut [f64], r2: &mut [f64]) {
-    for (a, b) in r1.iter_mut().zip(r2.iter_mut()) {
-        let u = rng.next_u64();
-        *a = f64::from(u as u32) * INV_2_32;
-        *b = f64::from((u >> 32) as u32) * INV_2_32;
-    }
-}
-
 /// Constants of the velocity update.
 #[derive(Clone, Copy)]
 struct Coefficients {
@@ -69,8 +55,9 @@ struct Coefficients {
 
 /// Eqs. 20-21 for one particle: the velocity update with inertia `w`, the
 /// velocity limit, the position step and the boundary rule. `p` is the
-/// particle's personal best, `g` its neighbourhood's best. Written with
-/// plain comparisons (no `f64::max`) so it vectorises.
+/// particle's personal best, `g` its neighbourhood's best; `bits[j]` holds
+/// the random weights `r1` (low half) and `r2` (high half) of dimension `j`.
+/// Written with plain comparisons (no `f64::max`) so it vectorises.
 #[inline(always)]
 fn step_particle<const REFLECT: bool>(
     k: Coefficients,
@@ -78,39 +65,36 @@ fn step_particle<const REFLECT: bool>(
     v: &mut [f64],
     p: &[f64],
     g: &[f64],
-    r1: &[f64],
-    r2: &[f64],
+    bits: &[u64],
     lower: &[f64],
     upper: &[f64],
     vmax: &[f64],
 ) {
     let d = x.len();
-    let (v, p, g, r1, r2) = (&mut v[..d], &p[..d], &g[..d], &r1[..d], &r2[..d]);
+    let (v, p, g, bits) = (&mut v[..d], &p[..d], &g[..d], &bits[..d]);
     let (lower, upper, vmax) = (&lower[..d], &upper[..d], &vmax[..d]);
     for j in 0..d {
         let xj = x[j];
+        let (r1, r2) = (unit_low(bits[j]), unit_high(bits[j]));
         // eq. 20 with inertia (Shi & Eberhart 1998)
-        let mut vj = k.w * v[j] + k.c1 * r1[j] * (p[j] - xj) + k.c2 * r2[j] * (g[j] - xj);
+        let mut vj = k.w * v[j] + k.c1 * r1 * (p[j] - xj) + k.c2 * r2 * (g[j] - xj);
         let (lim, neg) = (vmax[j], -vmax[j]);
         vj = if vj > lim { lim } else { vj };
         vj = if vj < neg { neg } else { vj };
         // eq. 21
         let nx = xj + vj;
         let (lo, hi) = (lower[j], upper[j]);
-        let below = nx < lo;
-        let above = nx > hi;
-        let out = below | above;
         let (nx, vj) = if REFLECT {
-            let m = if below { lo + lo - nx } else { nx };
-            let m = if above { hi + hi - m } else { m };
+            let m = if nx < lo { lo + lo - nx } else { nx };
+            let m = if m > hi { hi + hi - m } else { m };
+            let flip = if m == nx { vj } else { -vj };
             // a step longer than the range can still overshoot: clamp
             let m = if m < lo { lo } else { m };
-            let m = if m > hi { hi } else { m };
-            (m, if out { -vj } else { vj })
+            (if m > hi { hi } else { m }, flip)
         } else {
-            let m = if below { lo } else { nx };
-            let m = if above { hi } else { m };
-            (m, if out { 0.0 } else { vj })
+            let m = if nx < lo { lo } else { nx };
+            let m = if m > hi { hi } else { m };
+            (m, if m == nx { vj } else { 0.0 })
         };
         x[j] = nx;
         v[j] = vj;
@@ -184,8 +168,7 @@ where
     let mut costs = vec![0.0; n];
     let mut pbest_cost = vec![f64::INFINITY; n];
     let mut nbest = vec![0usize; n];
-    let mut r1 = vec![0.0; d];
-    let mut r2 = vec![0.0; d];
+    let mut bits = vec![0u64; d];
     let mut history = Vec::with_capacity(params.iterations + 1);
 
     // initial swarm: positions, then velocities (y - x) / 2 with y drawn from
@@ -249,6 +232,8 @@ where
         ));
     }
 
+    // the iteration stream, seeded from the caller's generator
+    let mut stream = Stream::from_rng(rng);
     let mut stall = 0;
     for iteration in 1..=params.iterations {
         // neighbourhood bests from the previous iteration (synchronous update)
@@ -261,7 +246,7 @@ where
             }
         }
         for i in 0..n {
-            fill_uniform_pairs(rng, &mut r1, &mut r2);
+            stream.fill(&mut bits);
             let row = i * d..(i + 1) * d;
             let g = nbest[i] * d;
             let (x, v, p) = (
@@ -272,10 +257,10 @@ where
             let g = &pbest_pos[g..g + d];
             match params.boundary {
                 Boundary::Clamp => {
-                    step_particle::<false>(coeffs, x, v, p, g, &r1, &r2, lower, upper, &vmax);
+                    step_particle::<false>(coeffs, x, v, p, g, &bits, lower, upper, &vmax);
                 }
                 Boundary::Reflect => {
-                    step_particle::<true>(coeffs, x, v, p, g, &r1, &r2, lower, upper, &vmax);
+                    step_particle::<true>(coeffs, x, v, p, g, &bits, lower, upper, &vmax);
                 }
             }
         }
@@ -370,15 +355,15 @@ mod tests {
             c2: 0.0,
         };
         let (lo, hi, vmax) = ([0.0, 0.0], [1.0, 1.0], [0.5, 0.5]);
-        let (p, g, r) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+        let (p, g, r) = ([0.0; 2], [0.0; 2], [0u64; 2]);
         let mut x = [0.9, 0.5];
         let mut v = [0.3, -0.2];
-        step_particle::<false>(k, &mut x, &mut v, &p, &g, &r, &r, &lo, &hi, &vmax);
+        step_particle::<false>(k, &mut x, &mut v, &p, &g, &r, &lo, &hi, &vmax);
         assert_eq!(x, [1.0, 0.3]);
         assert_eq!(v, [0.0, -0.2]);
         let mut x = [0.9, 0.1];
         let mut v = [0.3, -0.4];
-        step_particle::<true>(k, &mut x, &mut v, &p, &g, &r, &r, &lo, &hi, &vmax);
+        step_particle::<true>(k, &mut x, &mut v, &p, &g, &r, &lo, &hi, &vmax);
         assert!((x[0] - 0.8).abs() < 1e-12 && (x[1] - 0.3).abs() < 1e-12);
         assert_eq!(v, [-0.3, 0.4]);
     }
@@ -393,7 +378,7 @@ mod tests {
         let mut x = [0.0];
         let mut v = [10.0];
         let z = [0.0];
-        step_particle::<false>(k, &mut x, &mut v, &z, &z, &z, &z, &[-5.0], &[5.0], &[2.0]);
+        step_particle::<false>(k, &mut x, &mut v, &z, &z, &[0], &[-5.0], &[5.0], &[2.0]);
         assert_eq!((x, v), ([2.0], [2.0]));
     }
 }
