@@ -11,10 +11,15 @@
 //!    the height along the normal as a linear function of the two in-plane
 //!    coordinates, through the inliers' centroid), and its points are taken
 //!    out; step 1 repeats for up to [`FloorParams::max_planes`] planes, as
-//!    long as each holds at least [`FloorParams::min_inlier_share`].
+//!    long as each holds at least [`FloorParams::min_inlier_share`]. A plane
+//!    whose inliers are narrower than [`FloorParams::min_extent`] (a slice
+//!    through the person, a chair seat) is no candidate.
 //! 3. Of the planes found, the floor is the *lowest*: the one with the
 //!    fewest points below it (a table top has the floor under it; the floor
-//!    has only sensor noise). Ties go to the plane with more inliers.
+//!    has only sensor noise). Ties go to the plane with more inliers. A
+//!    plane with more than [`FloorParams::max_below_share`] of the points
+//!    below it is never the floor (a table seen without the floor, a plane
+//!    slicing through walls).
 
 use glam::{DVec3, Vec3};
 use rand::{Rng, SeedableRng};
@@ -53,6 +58,15 @@ pub struct FloorParams {
     /// How many large planes to extract before picking the lowest (default 4:
     /// floor, and e.g. a table, a bed and a sofa).
     pub max_planes: usize,
+    /// Least width of a candidate's inliers across their narrower principal
+    /// direction, metres (default 0.8; the width of a uniform strip with the
+    /// same spread, `sqrt(12)` standard deviations). A room camera sees metres
+    /// of floor; a person's body is at most about 0.5 m wide.
+    pub min_extent: f32,
+    /// Largest share of the points more than three inlier distances below a
+    /// plane for it to be the floor (default 0.05): below the floor there are
+    /// only outliers (multipath, mixed pixels at edges), a few percent at most.
+    pub max_below_share: f32,
     /// Hypotheses are scored on an evenly strided subset of at most this many
     /// points (default 8192); the final refinement and inlier count use all.
     pub max_eval_points: usize,
@@ -69,7 +83,9 @@ impl Default for FloorParams {
             min_inlier_share: 0.05,
             expected_up: Vec3::new(0.0, -1.0, 0.0),
             max_tilt_deg: 45.0,
-            max_planes: 4,
+            max_planes: 6,
+            min_extent: 0.8,
+            max_below_share: 0.05,
             max_eval_points: 8192,
             seed: 0x5EED_F100,
         }
@@ -117,6 +133,18 @@ impl FloorParams {
         if self.max_planes == 0 {
             return bad("max_planes", "must be at least 1".into());
         }
+        if !(self.min_extent.is_finite() && self.min_extent >= 0.0) {
+            return bad(
+                "min_extent",
+                format!("must be finite and non-negative, got {}", self.min_extent),
+            );
+        }
+        if !(self.max_below_share >= 0.0 && self.max_below_share <= 1.0) {
+            return bad(
+                "max_below_share",
+                format!("must be in [0, 1], got {}", self.max_below_share),
+            );
+        }
         if self.max_eval_points < 3 {
             return bad(
                 "max_eval_points",
@@ -151,7 +179,8 @@ pub struct FloorEstimate {
 /// See the [module documentation](self) for the algorithm. Errors: invalid
 /// `params`; a non-finite point ([`Error::NonFinite`]); fewer than 3 points
 /// ([`Error::TooFewPoints`]); no horizontal-ish plane holding
-/// `min_inlier_share` of the points ([`Error::NoFloor`]). The same points,
+/// `min_inlier_share` of the points, wide enough and with few points below
+/// ([`Error::NoFloor`]). The same points,
 /// parameters and RNG state give the same plane.
 pub fn estimate_floor<R: Rng + ?Sized>(
     points: &[Vec3],
@@ -195,7 +224,9 @@ pub fn estimate_floor<R: Rng + ?Sized>(
             .iter()
             .filter(|p| plane.height(**p).abs() <= dist)
             .count();
-        planes.push((plane, count));
+        if inlier_width(&remaining, &plane, dist) >= params.min_extent {
+            planes.push((plane, count));
+        }
         // Take out a band twice as wide so the noise tail of this plane does
         // not come back as a second plane.
         remaining.retain(|p| plane.height(*p).abs() > 2.0 * dist);
@@ -203,24 +234,27 @@ pub fn estimate_floor<R: Rng + ?Sized>(
             break;
         }
     }
-    if planes.is_empty() {
-        return Err(Error::NoFloor {
-            best_share: best_count as f32 / sample.len() as f32,
-            required_share: params.min_inlier_share,
-            max_tilt_deg: params.max_tilt_deg,
-        });
-    }
-
-    // The lowest plane: fewest points clearly below it.
+    // The lowest plane: fewest points clearly below it; a plane with many
+    // points below is a table, a bed or a slice through the scene.
     let below = |plane: &Plane| {
         sample
             .iter()
             .filter(|p| plane.height(**p) < -3.0 * dist)
             .count()
     };
-    let scored: Vec<(Plane, usize, usize)> =
-        planes.iter().map(|&(pl, n)| (pl, n, below(&pl))).collect();
-    let min_below = scored.iter().map(|s| s.2).min().unwrap_or(0);
+    let max_below = (params.max_below_share * sample.len() as f32) as usize;
+    let scored: Vec<(Plane, usize, usize)> = planes
+        .iter()
+        .map(|&(pl, n)| (pl, n, below(&pl)))
+        .filter(|s| s.2 <= max_below)
+        .collect();
+    let Some(min_below) = scored.iter().map(|s| s.2).min() else {
+        return Err(Error::NoFloor {
+            best_share: best_count as f32 / sample.len() as f32,
+            required_share: params.min_inlier_share,
+            max_tilt_deg: params.max_tilt_deg,
+        });
+    };
     let tie = min_below + sample.len() / 100;
     let (chosen, _, _) = scored
         .iter()
@@ -329,6 +363,37 @@ fn best_hypothesis<R: Rng + ?Sized>(
     best
 }
 
+/// The width of the inliers of `plane` across their narrower principal
+/// in-plane direction: `sqrt(12)` times the square root of the smaller
+/// eigenvalue of their 2-D covariance (the width of a uniform strip).
+fn inlier_width(pts: &[Vec3], plane: &Plane, dist: f32) -> f32 {
+    let n = plane.normal().as_dvec3();
+    let (e1, e2) = n.any_orthonormal_pair();
+    let flat: Vec<(f64, f64)> = pts
+        .iter()
+        .filter(|p| plane.height(**p).abs() <= dist)
+        .map(|p| (p.as_dvec3().dot(e1), p.as_dvec3().dot(e2)))
+        .collect();
+    if flat.len() < 3 {
+        return 0.0;
+    }
+    let m = flat.len() as f64;
+    let (mu, mv) = flat
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (u, v)| (a + u / m, b + v / m));
+    let (mut suu, mut suv, mut svv) = (0.0, 0.0, 0.0);
+    for (u, v) in &flat {
+        let (du, dv) = (u - mu, v - mv);
+        suu += du * du / m;
+        suv += du * dv / m;
+        svv += dv * dv / m;
+    }
+    let half_trace = 0.5 * (suu + svv);
+    let disc = (0.25 * (suu - svv) * (suu - svv) + suv * suv).sqrt();
+    let minor = (half_trace - disc).max(0.0);
+    (12.0 * minor).sqrt() as f32
+}
+
 /// Least-squares refinement of `plane` on the points within `dist` of it
 /// (two rounds): the height `w` along the normal is fitted as `w = a u + b v
 /// + c` over in-plane coordinates `(u, v)` centred on the inliers' centroid.
@@ -425,6 +490,10 @@ mod tests {
             },
             FloorParams {
                 expected_up: Vec3::ZERO,
+                ..FloorParams::default()
+            },
+            FloorParams {
+                min_extent: f32::NAN,
                 ..FloorParams::default()
             },
             FloorParams {
