@@ -13,8 +13,10 @@
 //!   one call) or wrap a closure in [`FnProblem`].
 //! - **Validated once**: [`PsoParams`] is a builder; [`PsoParams::build`]
 //!   checks every rule into a [`Pso`] (one [`PsoError`] variant per rule).
-//! - **Reproducible**: the RNG is passed in; the same seed gives bit-identical
-//!   results, with or without the `rayon` feature's
+//! - **Reproducible**: the RNG is passed in; it draws the initial swarm and
+//!   seeds the solver's internal iteration stream (wyrand, fast enough that
+//!   the solver adds a few tens of nanoseconds per evaluation). The same seed
+//!   gives bit-identical results, with or without the `rayon` feature's
 //!   `Pso::minimize_parallel`, which draws every random number outside the
 //!   parallel evaluation.
 //! - **Warm start**: [`Init::Around`] starts the swarm around a known

@@ -35,9 +35,12 @@ impl Pso {
         &self.params
     }
 
-    /// Minimises `problem` from `init`, drawing every random number from
-    /// `rng`: the same seed gives a bit-identical result. The swarm is
-    /// evaluated with [`Problem::cost_batch`] once per iteration.
+    /// Minimises `problem` from `init`. Every random number comes from `rng`:
+    /// it draws the initial positions and velocities, then one word that
+    /// seeds the internal stream of the iteration loop, so the same seed
+    /// gives a bit-identical result. The swarm is evaluated with
+    /// [`Problem::cost_batch`] once per iteration (`particles * (iterations
+    /// + 1)` evaluations in all).
     ///
     /// # Errors
     /// [`PsoError::ZeroDimensions`], [`PsoError::DimensionMismatch`],

@@ -1,6 +1,10 @@
 //! The optimiser's engine: buffers allocated once per run, then the
-//! iteration loop of Kennedy & Eberhart 1995 in the inertia-weight form of
-//! Shi & Eberhart 1998 (the paper's eqs. 20-21 with `w = 1`, ERRATA 12-13).
+//! synchronous iteration loop of Kennedy & Eberhart 1995 in the
+//! inertia-weight form of Shi & Eberhart 1998. The paper's eq. 20 is the
+//! velocity update with `w = 1` and eq. 21 the position step (ERRATA 12-13:
+//! the "best velocities" of eq. 20 are best positions, and eq. 21 updates the
+//! whole position vector, not only the angles). Initial velocities follow
+//! SPSO 2007 (half the difference to a second random point).
 
 use rand::Rng;
 
