@@ -5,7 +5,11 @@
 
 #[path = "condition/body.rs"]
 mod body;
+#[path = "condition/fall.rs"]
+mod fall;
 #[path = "condition/floor.rs"]
 mod floor;
 #[path = "condition/rules.rs"]
 mod rules;
+#[path = "condition/urfd.rs"]
+mod urfd;

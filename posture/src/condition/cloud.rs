@@ -1,11 +1,4 @@
-//! A summary of the person's foreground cloud relative to the floor: the
-//! fall detector's fallback when no plausible skeleton is available.
-//!
-//! The features are those of depth-only fall detectors: the height of the
-//! top of the body above the floor and its fall velocity (Kepski & Kwolek
-//! 2014; Stone & Skubic 2015), and the shape of the body's bounding box, a
-//! lying body being much wider than tall (Mastorakis & Makris 2014; the
-//! height/width ratio of Kwolek & Kepski 2014's UR Fall features).
+//! A summary of the person's foreground cloud relative to the floor.
 
 use glam::{Vec2, Vec3};
 
@@ -21,7 +14,15 @@ const MIN_CLOUD_POINTS: usize = 10;
 /// flat cloud does not give an infinite aspect (metres).
 const MIN_VERTICAL_EXTENT: f32 = 0.05;
 
-/// Height and shape of a foreground cloud above the floor.
+/// Height and shape of a foreground cloud above the floor: the fall
+/// detector's fallback when no plausible skeleton is available.
+///
+///
+/// The features are those of depth-only fall detectors: the height of the
+/// top of the body above the floor and its fall velocity (Kepski & Kwolek
+/// 2014; Stone & Skubic 2015), and the shape of the body's bounding box, a
+/// lying body being much wider than tall (Mastorakis & Makris 2014; the
+/// height/width ratio of Kwolek & Kepski 2014's UR Fall features).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CloudSummary {
     /// Number of finite points summarised.

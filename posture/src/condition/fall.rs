@@ -1,49 +1,5 @@
 //! Fall detection: a state machine over time on the height of the top of the
-//! body above the floor.
-//!
-//! A fall, as the depth-camera fall detectors define it (Rougier et al.
-//! 2011; Mastorakis & Makris 2014; Kepski & Kwolek 2014; Stone & Skubic
-//! 2015), is
-//!
-//! 1. a **fast descent**: the downward speed of the top of the body (the
-//!    head joint, or the top of the foreground cloud) reaches
-//!    [`FallParams::fall_speed`]; the speed is the Theil–Sen slope over
-//!    [`FallParams::velocity_window_s`], so one or two jittery frames cannot
-//!    fake or hide it. The **onset** is traced back to the last frame before
-//!    the descent at which the body was still at its height (within
-//!    [`FallParams::onset_tolerance`]);
-//! 2. that **ends on the floor**: within [`FallParams::max_fall_duration_s`]
-//!    of the onset, the body is low (a lying label or the hip joint below
-//!    [`FallParams::near_floor_hip`]; for the cloud, its top below
-//!    [`FallParams::near_floor_top`], its centroid below
-//!    [`FallParams::near_floor_centroid`], or a lying shape) having dropped
-//!    at least [`FallParams::min_drop`]; a descent that
-//!    slows below [`FallParams::stop_speed`] before that (sitting down, a
-//!    stoop, a squat) is no fall;
-//! 3. **followed by staying down**: low, and not rising faster than
-//!    [`FallParams::rise_speed`], for [`FallParams::confirm_time_s`]. The
-//!    event is raised then ([`FallConfirmation::OnFloor`]).
-//!
-//! Controlled lowering never raises it: sitting down moves the head at
-//! 0.3–0.6 m/s and lying down slowly at less, below the fall speed, and
-//! bending or squatting fast ends with the body above the floor.
-//!
-//! The skeleton and the cloud feed two such machines; the first to confirm
-//! raises the event, so a tracker that loses the person during the fall (the
-//! usual failure) is covered by the cloud. A skeleton is used only when it
-//! is plausible (finite, a sane stature, inside the height range, and near
-//! the cloud's top when there is one). When both sources are lost for
-//! [`FallParams::lost_time_s`] during a fall in progress, the event is
-//! raised as [`FallConfirmation::Lost`]: the person vanished mid-fall (behind
-//! furniture, out of the field of view). [`FallDetector::finish`] reports a
-//! fall still in progress when a recording ends ([`FallConfirmation::EndOfStream`]).
-//!
-//! Timing: the alert comes `confirm_time_s` after the body reaches the low
-//! zone, which the head enters about 0.1 s before impact. A fall from
-//! standing takes 0.5–1 s from onset to impact, so the default 0.3 s keeps
-//! the alert within about 1 s of onset for most falls; shorten it for earlier
-//! alerts at the price of alarms on someone who drops fast to the floor and
-//! gets straight up.
+//! body above the floor (see [`FallDetector`]).
 
 use super::track::{Sample, Track};
 use super::{CloudSummary, PostureRules};
@@ -265,8 +221,88 @@ pub struct FallEvent {
     pub drop: f32,
 }
 
-/// The fall state machine (see the [module documentation](self)). Feed it
-/// every frame in order with [`FallDetector::update`].
+/// The fall state machine. Feed it every frame in order with
+/// [`FallDetector::update`].
+///
+///
+/// A fall, as the depth-camera fall detectors define it (Rougier et al.
+/// 2011; Mastorakis & Makris 2014; Kepski & Kwolek 2014; Stone & Skubic
+/// 2015), is
+///
+/// 1. a **fast descent**: the downward speed of the top of the body (the
+///    head joint, or the top of the foreground cloud) reaches
+///    [`FallParams::fall_speed`]; the speed is the Theil–Sen slope over
+///    [`FallParams::velocity_window_s`], so one or two jittery frames cannot
+///    fake or hide it. The **onset** is traced back to the last frame before
+///    the descent at which the body was still at its height (within
+///    [`FallParams::onset_tolerance`]);
+/// 2. that **ends on the floor**: within [`FallParams::max_fall_duration_s`]
+///    of the onset, the body is low (a lying label or the hip joint below
+///    [`FallParams::near_floor_hip`]; for the cloud, its top below
+///    [`FallParams::near_floor_top`], its centroid below
+///    [`FallParams::near_floor_centroid`], or a lying shape) having dropped
+///    at least [`FallParams::min_drop`]; a descent that
+///    slows below [`FallParams::stop_speed`] before that (sitting down, a
+///    stoop, a squat) is no fall;
+/// 3. **followed by staying down**: low, and not rising faster than
+///    [`FallParams::rise_speed`], for [`FallParams::confirm_time_s`]. The
+///    event is raised then ([`FallConfirmation::OnFloor`]).
+///
+/// Controlled lowering never raises it: sitting down moves the head at
+/// 0.3–0.6 m/s and lying down slowly at less, below the fall speed, and
+/// bending or squatting fast ends with the body above the floor.
+///
+/// The skeleton and the cloud feed two such machines; the first to confirm
+/// raises the event, so a tracker that loses the person during the fall (the
+/// usual failure) is covered by the cloud. A skeleton is used only when it
+/// is plausible (finite, a sane stature, inside the height range, and near
+/// the cloud's top when there is one). When both sources are lost for
+/// [`FallParams::lost_time_s`] during a fall in progress, the event is
+/// raised as [`FallConfirmation::Lost`]: the person vanished mid-fall (behind
+/// furniture, out of the field of view). [`FallDetector::finish`] reports a
+/// fall still in progress when a recording ends ([`FallConfirmation::EndOfStream`]).
+///
+/// Timing: the alert comes `confirm_time_s` after the body reaches the low
+/// zone, which the head enters about 0.1 s before impact. A fall from
+/// standing takes 0.5–1 s from onset to impact, so the default 0.3 s keeps
+/// the alert within about 1 s of onset for most falls; shorten it for earlier
+/// alerts at the price of alarms on someone who drops fast to the floor and
+/// gets straight up.
+///
+/// # Example
+///
+/// A box-shaped cloud stands for 1 s, falls in 0.5 s and lies still:
+///
+/// ```
+/// use glam::Vec3;
+/// use posture::{CloudSummary, FallConfirmation, FallDetector, FallParams, Observation, Plane};
+///
+/// // a level camera 1.2 m above the floor (y points down)
+/// let floor = Plane::from_coefficients([0.0, -1.0, 0.0, 1.2])?;
+/// // points of a box `width` wide and `top` tall standing 3 m ahead
+/// let body = |top: f32, width: f32| -> Vec<Vec3> {
+///     (0..=20)
+///         .flat_map(|i| (0..=20).map(move |j| (i as f32 / 20.0, j as f32 / 20.0)))
+///         .map(|(a, b)| Vec3::new((a - 0.5) * width, 1.2 - b * top, 3.0))
+///         .collect()
+/// };
+/// let mut detector = FallDetector::new(FallParams::default())?;
+/// let mut alerts = Vec::new();
+/// for frame in 0..90 {
+///     let t = frame as f32 / 30.0;
+///     let s = ((t - 1.0) / 0.5).clamp(0.0, 1.0).powi(2);
+///     let (top, width) = (1.75 - 1.45 * s, 0.5 + 1.2 * s);
+///     let cloud = CloudSummary::from_points(&body(top, width), &floor);
+///     let observation = Observation { skeleton: None, cloud, floor: Some(floor) };
+///     alerts.extend(detector.update(frame, &observation));
+/// }
+/// assert_eq!(alerts.len(), 1);
+/// let fall = alerts[0];
+/// assert_eq!(fall.confirmation, FallConfirmation::OnFloor);
+/// assert!((29..=36).contains(&fall.onset_frame));
+/// assert!(fall.confirm_frame - fall.onset_frame <= 30, "alerted within 1 s");
+/// # Ok::<(), posture::Error>(())
+/// ```
 #[derive(Debug, Clone)]
 pub struct FallDetector {
     params: FallParams,

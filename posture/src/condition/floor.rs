@@ -1,25 +1,4 @@
-//! Floor plane estimation by RANSAC (Fischler & Bolles 1981), sequential over
-//! several planes, keeping the lowest large horizontal-ish one.
-//!
-//! 1. Hypotheses: planes through three random points (Fischler & Bolles
-//!    1981), normal turned towards [`FloorParams::expected_up`]; planes
-//!    tilted more than [`FloorParams::max_tilt_deg`] from it (walls) are
-//!    skipped. The number of hypotheses adapts to the best inlier share
-//!    found, `N = ln(1 - p) / ln(1 - w^3)` (Hartley & Zisserman 2004,
-//!    algorithm 4.5), capped by [`FloorParams::iterations`].
-//! 2. The plane with the most inliers is refined by least squares (fit of
-//!    the height along the normal as a linear function of the two in-plane
-//!    coordinates, through the inliers' centroid), and its points are taken
-//!    out; step 1 repeats for up to [`FloorParams::max_planes`] planes, as
-//!    long as each holds at least [`FloorParams::min_inlier_share`]. A plane
-//!    whose inliers are narrower than [`FloorParams::min_extent`] (a slice
-//!    through the person, a chair seat) is no candidate.
-//! 3. Of the planes found, the floor is the *lowest*: the one with the
-//!    fewest points below it (a table top has the floor under it; the floor
-//!    has only sensor noise). Ties go to the plane with more inliers. A
-//!    plane with more than [`FloorParams::max_below_share`] of the points
-//!    below it is never the floor (a table seen without the floor, a plane
-//!    slicing through walls).
+//! Floor plane estimation by sequential RANSAC (see [`estimate_floor`]).
 
 use glam::{DVec3, Vec3};
 use rand::{Rng, SeedableRng};
@@ -176,12 +155,55 @@ pub struct FloorEstimate {
 /// Estimates the floor plane from points in the camera frame (a whole depth
 /// frame, or better a background frame without the person).
 ///
-/// See the [module documentation](self) for the algorithm. Errors: invalid
-/// `params`; a non-finite point ([`Error::NonFinite`]); fewer than 3 points
-/// ([`Error::TooFewPoints`]); no horizontal-ish plane holding
-/// `min_inlier_share` of the points, wide enough and with few points below
-/// ([`Error::NoFloor`]). The same points,
-/// parameters and RNG state give the same plane.
+/// Sequential RANSAC (Fischler & Bolles 1981) keeping the lowest large
+/// horizontal-ish plane:
+///
+/// 1. Hypotheses: planes through three random points (Fischler & Bolles
+///    1981), normal turned towards [`FloorParams::expected_up`]; planes
+///    tilted more than [`FloorParams::max_tilt_deg`] from it (walls) are
+///    skipped. The number of hypotheses adapts to the best inlier share
+///    found, `N = ln(1 - p) / ln(1 - w^3)` (Hartley & Zisserman 2004,
+///    algorithm 4.5), capped by [`FloorParams::iterations`].
+/// 2. The plane with the most inliers is refined by least squares (fit of
+///    the height along the normal as a linear function of the two in-plane
+///    coordinates, through the inliers' centroid), and its points are taken
+///    out; step 1 repeats for up to [`FloorParams::max_planes`] planes, as
+///    long as each holds at least [`FloorParams::min_inlier_share`]. A plane
+///    whose inliers are narrower than [`FloorParams::min_extent`] (a slice
+///    through the person, a chair seat) is no candidate.
+/// 3. Of the planes found, the floor is the *lowest*: the one with the
+///    fewest points below it (a table top has the floor under it; the floor
+///    has only sensor noise). Ties go to the plane with more inliers. A
+///    plane with more than [`FloorParams::max_below_share`] of the points
+///    below it is never the floor (a table seen without the floor, a plane
+///    slicing through walls).
+///
+/// Errors: invalid `params`; a non-finite point ([`Error::NonFinite`]);
+/// fewer than 3 points ([`Error::TooFewPoints`]); no horizontal-ish plane
+/// holding `min_inlier_share` of the points, wide enough and with few points
+/// below ([`Error::NoFloor`]). The same points, parameters and RNG state give
+/// the same plane.
+///
+/// # Example
+///
+/// ```
+/// use glam::Vec3;
+/// use posture::{estimate_floor_seeded, FloorParams};
+///
+/// // a level camera 1.1 m above the floor, a wall 4 m ahead
+/// let mut points = Vec::new();
+/// for i in 0..40 {
+///     for j in 0..40 {
+///         let (a, b) = (i as f32 * 0.1 - 2.0, j as f32 * 0.1);
+///         points.push(Vec3::new(a, 1.1, 1.0 + 0.75 * b)); // floor
+///         points.push(Vec3::new(a, 1.1 - 0.6 * b, 4.0)); // wall
+///     }
+/// }
+/// let floor = estimate_floor_seeded(&points, &FloorParams::default())?;
+/// assert!((floor.plane.height(Vec3::ZERO) - 1.1).abs() < 1e-3, "camera height");
+/// assert!(floor.tilt_deg < 0.1);
+/// # Ok::<(), posture::Error>(())
+/// ```
 pub fn estimate_floor<R: Rng + ?Sized>(
     points: &[Vec3],
     params: &FloorParams,
@@ -328,7 +350,7 @@ fn best_hypothesis<R: Rng + ?Sized>(
         let (a, b, c) = (pts[i], pts[j], pts[k]);
         let cross = (b - a).cross(c - a);
         let scale = (b - a).length() * (c - a).length();
-        if !(cross.length() > 1e-6 * scale) {
+        if cross.length() <= 1e-6 * scale {
             continue; // collinear or coincident: no plane
         }
         let mut normal = cross.normalize();
@@ -424,7 +446,7 @@ fn refine(pts: &[Vec3], plane: Plane, dist: f32, up: Vec3) -> Option<Plane> {
             svw += v * w;
         }
         let det = suu * svv - suv * suv;
-        if !(det.abs() > 1e-12 * (suu * svv).max(1e-300)) {
+        if det.abs() <= 1e-12 * (suu * svv).max(1e-300) {
             return None;
         }
         let a = (suw * svv - svw * suv) / det;

@@ -1,32 +1,5 @@
-//! Posture labels from a skeleton and the floor, by documented rules.
-//!
-//! Features (all from one frame): the torso's inclination from the floor's
-//! normal (the `center_hip` → `center_shoulder` axis), the heights of
-//! `center_hip` and `head` above the floor, the flexion of each knee (180
-//! degrees minus the hip–knee–foot angle, 0 for a straight leg) and the
-//! inclination of the thighs from straight down (0 standing, 90 seated). Heights
-//! are compared as fractions of the person's stature `H`, estimated from the
-//! skeleton's own segment lengths so the rules fit children and tall adults.
-//!
-//! Anthropometry (Drillis & Contini 1966, as tabulated in Winter,
-//! *Biomechanics and Motor Control of Human Movement*, 4th ed., fig. 4.1):
-//! standing, the hip joint is at about 0.53 H, the knee at 0.285 H, the ankle
-//! at 0.039 H; thigh 0.245 H, shank 0.246 H; hip to shoulder 0.288 H. Seated
-//! on a chair (seat at the popliteal height, about 0.25 H), the hip joint is at
-//! about 0.30 H. Lying on the floor, hip and head are below about 0.15 H.
-//!
-//! The rules, checked in this order (first match wins):
-//!
-//! | label | rule |
-//! |---|---|
-//! | lying | torso ≥ `lying_min_inclination_deg` from vertical, hip ≤ `lying_max_hip`·H, head ≤ `lying_max_head`·H |
-//! | standing | torso < `bending_min_inclination_deg`, hip ≥ `standing_min_hip`·H, the straighter knee flexed ≤ `standing_max_knee_flexion_deg` |
-//! | bending | torso ≥ `bending_min_inclination_deg`, hip ≥ `bending_min_hip`·H |
-//! | sitting | torso ≤ `sitting_max_inclination_deg`, hip ≤ `sitting_max_hip`·H, thighs (mean) ≥ `sitting_min_thigh_inclination_deg` from straight down (on a chair, on the floor with the legs out, on the heels) |
-//! | other | anything else (kneeling upright, all fours, a squat leaning far forward...) |
-//!
-//! `falling` is never given per frame: a fall is an event over time
-//! ([`FallDetector`](super::FallDetector)).
+//! Posture labels from a skeleton and the floor, by documented rules (see
+//! [`PostureRules`]).
 
 use dh_skeleton::Joint;
 use glam::Vec3;
@@ -38,8 +11,39 @@ const LEG_FRACTION: f32 = 0.245 + 0.246;
 /// Stature over the torso length (hip to shoulder = 0.818 H - 0.530 H).
 const TORSO_FRACTION: f32 = 0.818 - 0.530;
 
-/// Thresholds of the posture rules (see the [module documentation](self)).
-/// Heights are fractions of the stature `H`; angles are degrees.
+/// Thresholds of the posture rules; heights are fractions of the stature
+/// `H`, angles are degrees.
+///
+/// Features (all from one frame): the torso's inclination from the floor's
+/// normal (the `center_hip` → `center_shoulder` axis), the heights of
+/// `center_hip` and `head` above the floor, the flexion of each knee (180
+/// degrees minus the hip–knee–foot angle, 0 for a straight leg) and the
+/// inclination of the thighs from straight down (0 standing, 90 seated). Heights
+/// are compared as fractions of the person's stature `H`, estimated from the
+/// skeleton's own segment lengths so the rules fit children and tall adults.
+///
+/// Anthropometry (Drillis & Contini 1966, as tabulated in Winter,
+/// *Biomechanics and Motor Control of Human Movement*, 4th ed., fig. 4.1):
+/// standing, the hip joint is at about 0.53 H, the knee at 0.285 H, the ankle
+/// at 0.039 H; thigh 0.245 H, shank 0.246 H; hip to shoulder 0.288 H. Seated
+/// on a chair (seat at the popliteal height, about 0.25 H), the hip joint is at
+/// about 0.30 H. Lying on the floor, hip and head are below about 0.15 H.
+///
+/// The rules, checked in this order (first match wins):
+///
+/// | label | rule |
+/// |---|---|
+/// | lying | torso ≥ `lying_min_inclination_deg` from vertical, hip ≤ `lying_max_hip`·H, head ≤ `lying_max_head`·H |
+/// | standing | torso < `bending_min_inclination_deg`, hip ≥ `standing_min_hip`·H, the straighter knee flexed ≤ `standing_max_knee_flexion_deg` |
+/// | bending | torso ≥ `bending_min_inclination_deg`, hip ≥ `bending_min_hip`·H |
+/// | sitting | torso ≤ `sitting_max_inclination_deg`, hip ≤ `sitting_max_hip`·H, thighs (mean) ≥ `sitting_min_thigh_inclination_deg` from straight down (on a chair, on the floor with the legs out, on the heels) |
+/// | other | anything else (kneeling upright, all fours, a squat leaning far forward...) |
+///
+/// The format has no squatting label: a squat with the torso within
+/// `sitting_max_inclination_deg` of vertical is sitting.
+///
+/// `falling` is never given per frame: a fall is an event over time
+/// ([`FallDetector`](super::FallDetector)).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PostureRules {
     /// Torso inclination from vertical at and above which the torso counts as
@@ -255,8 +259,43 @@ impl PostureRules {
         }
     }
 
-    /// Labels a skeleton by the rules of the [module documentation](self).
+    /// Labels a skeleton by the rules of [`PostureRules`].
     /// A skeleton with a non-finite joint is [`Label::Other`].
+    ///
+    /// ```
+    /// use glam::Vec3;
+    /// use posture::{Joint, Label, Plane, PostureRules, Skeleton};
+    ///
+    /// // the floor 1.2 m below a level camera (y down); a person 3 m ahead
+    /// let floor = Plane::from_coefficients([0.0, -1.0, 0.0, 1.2])?;
+    /// let at = |x: f32, height: f32| Vec3::new(x, 1.2 - height, 3.0);
+    /// let mut s = Skeleton { joints: [Vec3::ZERO; 16] };
+    /// for (joint, x, height) in [
+    ///     (Joint::Head, 0.0, 1.66),
+    ///     (Joint::CenterShoulder, 0.0, 1.43),
+    ///     (Joint::LeftShoulder, 0.2, 1.43),
+    ///     (Joint::RightShoulder, -0.2, 1.43),
+    ///     (Joint::LeftElbow, 0.2, 1.1),
+    ///     (Joint::RightElbow, -0.2, 1.1),
+    ///     (Joint::LeftHand, 0.2, 0.85),
+    ///     (Joint::RightHand, -0.2, 0.85),
+    ///     (Joint::CenterTorso, 0.0, 1.18),
+    ///     (Joint::CenterHip, 0.0, 0.93),
+    ///     (Joint::LeftHip, 0.1, 0.93),
+    ///     (Joint::RightHip, -0.1, 0.93),
+    ///     (Joint::LeftKnee, 0.1, 0.5),
+    ///     (Joint::RightKnee, -0.1, 0.5),
+    ///     (Joint::LeftFoot, 0.1, 0.07),
+    ///     (Joint::RightFoot, -0.1, 0.07),
+    /// ] {
+    ///     s.joints[joint.index()] = at(x, height);
+    /// }
+    /// let c = PostureRules::default().classify(&s, &floor);
+    /// assert_eq!(c.label, Label::Standing);
+    /// assert!(c.features.torso_inclination_deg < 1.0);
+    /// assert!((c.features.body_height - 1.74).abs() < 0.02);
+    /// # Ok::<(), posture::Error>(())
+    /// ```
     #[must_use]
     pub fn classify(&self, s: &Skeleton, floor: &Plane) -> Classification {
         let features = self.features(s, floor);
@@ -303,7 +342,7 @@ impl PostureRules {
 /// The angle between two vectors, degrees (NaN if either is zero or NaN).
 fn angle_deg(a: Vec3, b: Vec3) -> f32 {
     let denom = a.length() * b.length();
-    if !(denom > 0.0) {
+    if denom.is_nan() || denom <= 0.0 {
         return f32::NAN;
     }
     (a.dot(b) / denom).clamp(-1.0, 1.0).acos().to_degrees()

@@ -130,7 +130,7 @@ impl Scene {
     }
 
     /// A world point in the camera frame (x right, y down, z forward).
-    pub fn to_camera(&self, w: Vec3) -> Vec3 {
+    pub fn in_camera(&self, w: Vec3) -> Vec3 {
         let (r, d, f) = self.axes();
         let q = w - Vec3::new(self.distance, 0.0, self.camera_height);
         Vec3::new(q.dot(r), q.dot(d), q.dot(f))
@@ -141,7 +141,7 @@ impl Scene {
         let (r, d, f) = self.axes();
         let up = Vec3::Z;
         let n = Vec3::new(up.dot(r), up.dot(d), up.dot(f));
-        Plane::from_point_normal(self.to_camera(Vec3::ZERO), n).unwrap()
+        Plane::from_point_normal(self.in_camera(Vec3::ZERO), n).unwrap()
     }
 
     /// The body's world joints turned by the yaw.
@@ -155,7 +155,7 @@ impl Scene {
         let world = world_joints(pose);
         let mut joints = [Vec3::ZERO; 16];
         for (i, w) in world.iter().enumerate() {
-            joints[i] = self.to_camera(self.place(*w));
+            joints[i] = self.in_camera(self.place(*w));
         }
         Skeleton { joints }
     }
@@ -164,7 +164,7 @@ impl Scene {
     pub fn cloud(&self, pose: &Pose) -> Vec<Vec3> {
         capsule_cloud(&world_joints(pose))
             .into_iter()
-            .map(|w| self.to_camera(self.place(w)))
+            .map(|w| self.in_camera(self.place(w)))
             .collect()
     }
 

@@ -57,7 +57,7 @@ fn render(scene: &Scene, room: &Room, rng: &mut Pcg64Mcg) -> Vec<Vec3> {
                 let z = best * d.dot(fwd) / d.length() * d.length();
                 let sigma = 1.425e-3 * z * z;
                 let noisy = best * (1.0 + sigma * gauss(rng) / z);
-                out.push(scene.to_camera(origin + d * noisy));
+                out.push(scene.in_camera(origin + d * noisy));
             }
         }
     }
@@ -136,7 +136,7 @@ fn prefers_the_floor_to_a_larger_platform_above_it() {
     let mut rng = Pcg64Mcg::seed_from_u64(7);
     let pts = render(&scene, &room, &mut rng);
     let platform = Plane::from_point_normal(
-        scene.to_camera(Vec3::new(0.0, 0.0, 0.6)),
+        scene.in_camera(Vec3::new(0.0, 0.0, 0.6)),
         scene.floor().normal(),
     )
     .unwrap();

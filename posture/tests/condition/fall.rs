@@ -1,0 +1,297 @@
+//! The fall detector on synthetic motions: falls must be alerted within 1 s
+//! of onset, controlled lowering never; by skeleton, by cloud, and with the
+//! skeleton lost or broken mid-fall.
+
+use super::body::*;
+use posture::{FallConfirmation, FallDetector, FallEvent, FallParams, FallSource, Observation};
+
+/// Which sources the detector is given.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Feed {
+    Skeleton,
+    Cloud,
+    Both,
+    /// Both, but the skeleton is missing from this frame on.
+    SkeletonLostFrom(usize),
+    /// Both, but the skeleton is garbage (three times too big) from this frame on.
+    SkeletonBrokenFrom(usize),
+}
+
+fn observe(scene: &Scene, pose: &Pose, frame: usize, feed: Feed) -> Observation {
+    let mut obs = scene.observe(pose);
+    match feed {
+        Feed::Skeleton => obs.cloud = None,
+        Feed::Cloud => obs.skeleton = None,
+        Feed::Both => {}
+        Feed::SkeletonLostFrom(f) if frame >= f => obs.skeleton = None,
+        Feed::SkeletonBrokenFrom(f) if frame >= f => {
+            if let Some(s) = obs.skeleton.as_mut() {
+                for j in &mut s.joints {
+                    *j *= 3.0;
+                }
+            }
+        }
+        Feed::SkeletonLostFrom(_) | Feed::SkeletonBrokenFrom(_) => {}
+    }
+    obs
+}
+
+/// Runs the detector over the poses (frame i = pose i) and returns the
+/// events raised by `update`, then the one from `finish` if any.
+fn run(poses: &[Pose], feed: Feed, scene: &Scene) -> (Vec<FallEvent>, Option<FallEvent>) {
+    let mut d = FallDetector::new(FallParams::default()).unwrap();
+    let mut events = Vec::new();
+    let mut trace = String::new();
+    for (i, p) in poses.iter().enumerate() {
+        let obs = observe(scene, p, i, feed);
+        if let Some(e) = d.update(i, &obs) {
+            events.push(e);
+        }
+        trace += if d.in_progress() { "D" } else { "." };
+    }
+    if std::env::var_os("COND_DEBUG").is_some() {
+        eprintln!("{feed:?} {trace} {events:?}");
+    }
+    (events, d.finish())
+}
+
+const FEEDS: [Feed; 3] = [Feed::Skeleton, Feed::Cloud, Feed::Both];
+
+fn falls() -> Vec<(&'static str, Vec<Pose>)> {
+    vec![
+        (
+            "forward",
+            motion(&STANDING, &PRONE, 1.0, 0.7, 2.0, Profile::Accelerating),
+        ),
+        (
+            "backward",
+            motion(&STANDING, &SUPINE, 1.0, 0.8, 2.0, Profile::Accelerating),
+        ),
+        (
+            "to sitting",
+            motion(
+                &STANDING,
+                &FLOOR_SITTING,
+                1.0,
+                0.6,
+                2.0,
+                Profile::Accelerating,
+            ),
+        ),
+        (
+            "from a chair",
+            motion(&SEATED, &PRONE, 1.0, 0.6, 2.0, Profile::Accelerating),
+        ),
+    ]
+}
+
+fn assert_one_timely_fall(name: &str, feed: Feed, events: &[FallEvent], start: usize) {
+    assert_eq!(events.len(), 1, "{name} {feed:?}: {events:?}");
+    let e = events[0];
+    assert!(
+        (start - 1..=start + 5).contains(&e.onset_frame),
+        "{name} {feed:?}: onset {} for a motion starting at {start}: {e:?}",
+        e.onset_frame
+    );
+    assert!(
+        e.confirm_frame - e.onset_frame <= FPS as usize,
+        "{name} {feed:?}: alert {} frames after onset: {e:?}",
+        e.confirm_frame - e.onset_frame
+    );
+    assert_eq!(e.confirmation, FallConfirmation::OnFloor);
+    assert!(e.peak_speed > 1.3 && e.drop > 0.4, "{e:?}");
+}
+
+#[test]
+fn falls_are_alerted_within_a_second_of_onset() {
+    for scene in [
+        Scene::default(),
+        Scene {
+            tilt_deg: 30.0,
+            camera_height: 2.2,
+            ..Scene::default()
+        },
+    ] {
+        for (name, poses) in falls() {
+            for feed in FEEDS {
+                let (events, end) = run(&poses, feed, &scene);
+                assert_one_timely_fall(name, feed, &events, 30);
+                assert!(end.is_none(), "{name} {feed:?}: {end:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn controlled_lowering_raises_no_alarm() {
+    let cases = [
+        (
+            "sitting down",
+            motion(&STANDING, &SEATED, 1.0, 1.0, 2.0, Profile::Smooth),
+        ),
+        (
+            "sitting down fast",
+            motion(&STANDING, &SEATED, 1.0, 0.6, 2.0, Profile::Smooth),
+        ),
+        (
+            "bending to pick up",
+            chain(
+                &STANDING,
+                &[
+                    (STOOP, 0.6, Profile::Smooth),
+                    (STOOP, 1.0, Profile::Smooth),
+                    (STANDING, 0.8, Profile::Smooth),
+                ],
+                1.0,
+            ),
+        ),
+        (
+            "squatting",
+            motion(&STANDING, &SQUAT, 1.0, 0.7, 2.0, Profile::Smooth),
+        ),
+        (
+            "lying down slowly",
+            chain(
+                &STANDING,
+                &[
+                    (KNEELING, 1.5, Profile::Smooth),
+                    (ALL_FOURS, 1.5, Profile::Smooth),
+                    (PRONE, 1.5, Profile::Smooth),
+                ],
+                2.0,
+            ),
+        ),
+        (
+            "sitting on the floor",
+            chain(
+                &STANDING,
+                &[
+                    (SQUAT, 1.2, Profile::Smooth),
+                    (FLOOR_SITTING, 1.2, Profile::Smooth),
+                ],
+                2.0,
+            ),
+        ),
+        ("walking", walk(5.0)),
+    ];
+    for scene in [
+        Scene::default(),
+        Scene {
+            tilt_deg: 30.0,
+            camera_height: 2.2,
+            ..Scene::default()
+        },
+    ] {
+        for (name, poses) in &cases {
+            for feed in FEEDS {
+                let (events, end) = run(poses, feed, &scene);
+                assert!(
+                    events.is_empty() && end.is_none(),
+                    "{name} {feed:?}: {events:?} {end:?}"
+                );
+            }
+        }
+    }
+}
+
+/// A gait cycle a second: thighs swing +-20 degrees, knees flex up to 65.
+fn walk(seconds: f32) -> Vec<Pose> {
+    (0..(seconds * FPS) as usize)
+        .map(|i| {
+            let s = (i as f32 / FPS * std::f32::consts::TAU).sin();
+            Pose {
+                hip: 0.52 * H + 0.02 * s.abs(),
+                torso: 4.0,
+                thigh: [20.0 * s, -20.0 * s],
+                knee: [5.0 + 30.0 * (1.0 + s), 5.0 + 30.0 * (1.0 - s)],
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn the_cloud_carries_the_alert_when_the_skeleton_fails_mid_fall() {
+    let scene = Scene::default();
+    for (name, poses) in falls() {
+        for feed in [Feed::SkeletonLostFrom(36), Feed::SkeletonBrokenFrom(36)] {
+            let (events, _) = run(&poses, feed, &scene);
+            assert_one_timely_fall(name, feed, &events, 30);
+            assert_eq!(events[0].source, FallSource::Cloud, "{name} {feed:?}");
+        }
+    }
+}
+
+#[test]
+fn one_or_two_glitched_frames_raise_nothing() {
+    let scene = Scene::default();
+    let mut d = FallDetector::new(FallParams::default()).unwrap();
+    for i in 0..120 {
+        let mut obs = scene.observe(&STANDING);
+        if i == 40 || i == 80 || i == 81 {
+            // the tracker's head and the cloud's top jump to the floor
+            let floor = scene.floor();
+            if let Some(s) = obs.skeleton.as_mut() {
+                s.joints[posture::Joint::Head.index()] += floor.normal() * -1.5;
+            }
+            if let Some(c) = obs.cloud.as_mut() {
+                c.top_height = 0.2;
+                c.centroid_height = 0.1;
+            }
+        }
+        assert!(d.update(i, &obs).is_none(), "frame {i}");
+    }
+    assert!(d.finish().is_none());
+}
+
+#[test]
+fn a_second_fall_after_getting_up_is_a_second_event() {
+    let mut poses = motion(&STANDING, &PRONE, 1.0, 0.7, 2.0, Profile::Accelerating);
+    poses.extend(motion(&PRONE, &STANDING, 0.0, 2.5, 2.0, Profile::Smooth));
+    let second = poses.len();
+    poses.extend(motion(
+        &STANDING,
+        &SUPINE,
+        0.0,
+        0.8,
+        2.0,
+        Profile::Accelerating,
+    ));
+    for feed in FEEDS {
+        let (events, _) = run(&poses, feed, &Scene::default());
+        assert_eq!(events.len(), 2, "{feed:?}: {events:?}");
+        assert!((29..=35).contains(&events[0].onset_frame), "{events:?}");
+        assert!(
+            (second - 1..=second + 5).contains(&events[1].onset_frame),
+            "{events:?}"
+        );
+    }
+}
+
+#[test]
+fn a_recording_that_ends_mid_fall_reports_it_at_the_end() {
+    // as in UR Fall fall-01, whose frames stop before the person lands
+    let poses = motion(&STANDING, &PRONE, 1.0, 0.7, 0.0, Profile::Accelerating);
+    let cut = &poses[..30 + 15];
+    for feed in FEEDS {
+        let (events, end) = run(cut, feed, &Scene::default());
+        assert!(events.is_empty(), "{feed:?}: {events:?}");
+        let end = end.unwrap_or_else(|| panic!("{feed:?}: no pending fall"));
+        assert_eq!(end.confirmation, FallConfirmation::EndOfStream);
+        assert_eq!(end.confirm_frame, cut.len() - 1);
+        assert!((29..=35).contains(&end.onset_frame), "{end:?}");
+    }
+}
+
+#[test]
+fn dropped_frames_do_not_hide_a_fall() {
+    let poses = motion(&STANDING, &PRONE, 1.0, 0.7, 2.0, Profile::Accelerating);
+    let scene = Scene::default();
+    let mut d = FallDetector::new(FallParams::default()).unwrap();
+    let events: Vec<FallEvent> = poses
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| i % 3 != 1)
+        .filter_map(|(i, p)| d.update(i, &observe(&scene, p, i, Feed::Both)))
+        .collect();
+    assert_one_timely_fall("with gaps", Feed::Both, &events, 30);
+}
