@@ -34,9 +34,10 @@ pub struct FallParams {
     /// Least drop of the top from onset to the floor phase (default 0.4 m):
     /// someone already on the floor who rolls over does not "fall".
     pub min_drop: f32,
-    /// Cloud top at or below which the body is on the floor (default 0.7 m:
-    /// lying on the side, the shoulder is at most about 0.45 m up; a squat
-    /// or a deep stoop keeps the top of the body above 0.9 m).
+    /// Cloud top at or below which the body is on the floor (default 0.6 m:
+    /// lying on the side, the shoulder is at most about 0.45 m up; lying on a
+    /// bed (mattress at 0.45–0.5 m) puts the top above 0.65 m; a squat or a
+    /// deep stoop keeps it above 0.9 m).
     pub near_floor_top: f32,
     /// Hip joint height at or below which the skeleton is on the floor
     /// (default 0.2 m: sitting or lying on the floor, the hip joint centre is
@@ -50,9 +51,11 @@ pub struct FallParams {
     /// Cloud aspect (horizontal over vertical extent) at or above which the
     /// cloud is lying-shaped (default 1.5; standing 0.3–0.6, lying above 2).
     pub lying_aspect: f32,
-    /// Highest cloud top for which a lying-shaped cloud counts as on the floor
-    /// (default 1.0 m; a bed is about 0.5 m high).
-    pub lying_max_top: f32,
+    /// Highest cloud centroid for which a lying-shaped cloud counts as on the
+    /// floor (default 0.5 m): half-lying on the floor against furniture, with
+    /// the top up to about 0.9 m, has the centroid at 0.35–0.45 m; lying on a
+    /// bed puts it at 0.6 m or more.
+    pub lying_max_centroid: f32,
     /// Time on the floor, not rising, that confirms a fall (default 0.3 s).
     pub confirm_time_s: f32,
     /// Upward speed of the top that counts as getting up: such frames do not
@@ -80,11 +83,11 @@ impl Default for FallParams {
             onset_tolerance: 0.05,
             max_fall_duration_s: 1.5,
             min_drop: 0.4,
-            near_floor_top: 0.7,
+            near_floor_top: 0.6,
             near_floor_hip: 0.2,
             near_floor_centroid: 0.35,
             lying_aspect: 1.5,
-            lying_max_top: 1.0,
+            lying_max_centroid: 0.5,
             confirm_time_s: 0.3,
             rise_speed: 0.3,
             lost_time_s: 0.5,
@@ -109,7 +112,7 @@ impl FallParams {
             ("near_floor_hip", self.near_floor_hip),
             ("near_floor_centroid", self.near_floor_centroid),
             ("lying_aspect", self.lying_aspect),
-            ("lying_max_top", self.lying_max_top),
+            ("lying_max_centroid", self.lying_max_centroid),
             ("rise_speed", self.rise_speed),
             ("lost_time_s", self.lost_time_s),
             ("skeleton_cloud_tolerance", self.skeleton_cloud_tolerance),
@@ -457,7 +460,7 @@ impl FallDetector {
         let p = &self.params;
         c.top_height <= p.near_floor_top
             || c.centroid_height <= p.near_floor_centroid
-            || (c.aspect >= p.lying_aspect && c.top_height <= p.lying_max_top)
+            || (c.aspect >= p.lying_aspect && c.centroid_height <= p.lying_max_centroid)
     }
 }
 

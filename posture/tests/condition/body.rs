@@ -76,6 +76,13 @@ pub const SUPINE: Pose = Pose {
     thigh: [90.0, 90.0],
     knee: [0.0, 0.0],
 };
+/// Lying on the back on a bed whose mattress is 0.5 m high.
+pub const ON_BED: Pose = Pose {
+    hip: 0.6,
+    torso: -90.0,
+    thigh: [90.0, 90.0],
+    knee: [0.0, 0.0],
+};
 pub const KNEELING: Pose = Pose {
     hip: 0.285 * H,
     torso: 5.0,

@@ -173,6 +173,11 @@ fn controlled_lowering_raises_no_alarm() {
             ),
         ),
         ("walking", walk(5.0)),
+        // not a slow movement, but onto a bed, not the floor
+        (
+            "flopping onto a bed",
+            motion(&STANDING, &ON_BED, 1.0, 0.8, 2.0, Profile::Smooth),
+        ),
     ];
     for scene in [
         Scene::default(),
