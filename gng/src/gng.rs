@@ -11,7 +11,7 @@
 
 use crate::graph::Graph;
 use crate::params::{GngParams, Inherit, Insertion, Metric, Search};
-use crate::search::{grid::Grid, linear, Nearest2};
+use crate::search::{grid::Grid, linear::Soa, Nearest2};
 use crate::GngError;
 
 /// Coordinates beyond this magnitude are rejected, so that squared
@@ -41,9 +41,12 @@ pub struct Gng<const D: usize> {
     pub(crate) weights: [f32; D],
     pub(crate) weighted: bool,
     pub(crate) graph: Graph<D>,
-    pub(crate) grid: Option<Grid<D>>,
+    pub(crate) index: Index<D>,
     pub(crate) err_scale: f64,
     pub(crate) util_scale: f64,
+    /// `1 / err_scale` and `1 / util_scale`, kept alongside.
+    err_inv: f64,
+    util_inv: f64,
     err_keep: f64,
     util_keep: f64,
     since_insert: usize,
@@ -52,6 +55,13 @@ pub struct Gng<const D: usize> {
     pub(crate) inserted: u64,
     pub(crate) removed: u64,
     scratch: Vec<u32>,
+}
+
+/// The search structure in use, kept in step with the graph.
+#[derive(Debug, Clone)]
+pub(crate) enum Index<const D: usize> {
+    Linear(Soa<D>),
+    Grid(Grid<D>),
 }
 
 /// GNG over 2-D points.
@@ -136,9 +146,11 @@ impl<const D: usize> Gng<D> {
             weights,
             weighted,
             graph: Graph::new(),
-            grid: None,
+            index: Index::Linear(Soa::build(&[])),
             err_scale: 1.0,
             util_scale: 1.0,
+            err_inv: 1.0,
+            util_inv: 1.0,
             err_keep,
             util_keep,
             since_insert: 0,
@@ -177,7 +189,7 @@ impl<const D: usize> Gng<D> {
     /// Whether the grid search is in use right now.
     #[must_use]
     pub fn uses_grid(&self) -> bool {
-        self.grid.is_some()
+        matches!(self.index, Index::Grid(_))
     }
 
     pub(crate) fn true_error(&self, i: u32) -> f64 {
@@ -211,20 +223,23 @@ impl<const D: usize> Gng<D> {
         if i == 1 {
             self.graph.add_edge(0, 1);
         }
+        self.sync_search();
     }
 
     fn add_node(&mut self, p: &[f32; D], stored_err: f64, stored_util: f64) -> u32 {
         let i = self.graph.add_node(p, stored_err, stored_util);
-        if let Some(g) = &mut self.grid {
-            g.add(i, p);
+        match &mut self.index {
+            Index::Linear(s) => s.add(p),
+            Index::Grid(g) => g.add(i, p),
         }
         i
     }
 
     fn remove_isolated(&mut self, i: u32) {
         let moved = self.graph.remove_isolated_node(i);
-        if let Some(g) = &mut self.grid {
-            g.removed(i, moved);
+        match &mut self.index {
+            Index::Linear(s) => s.removed(i),
+            Index::Grid(g) => g.removed(i, moved),
         }
         self.removed += 1;
     }
@@ -239,7 +254,7 @@ impl<const D: usize> Gng<D> {
                 grid_from,
                 nodes_per_cell,
             } => {
-                let on = if self.grid.is_some() {
+                let on = if self.uses_grid() {
                     2 * n >= grid_from
                 } else {
                     n >= grid_from
@@ -247,11 +262,12 @@ impl<const D: usize> Gng<D> {
                 on.then_some(nodes_per_cell)
             }
         };
-        match (want, &self.grid) {
-            (None, Some(_)) => self.grid = None,
-            (Some(npc), None) => self.grid = Some(Grid::build(&self.graph.coords, npc)),
-            (Some(npc), Some(g)) if g.stale(n) || g.nodes_per_cell() != npc => {
-                self.grid = Some(Grid::build(&self.graph.coords, npc));
+        let pos = &self.graph.pos;
+        match (want, &self.index) {
+            (None, Index::Grid(_)) => self.index = Index::Linear(Soa::build(pos)),
+            (Some(npc), Index::Linear(_)) => self.index = Index::Grid(Grid::build(pos, npc)),
+            (Some(npc), Index::Grid(g)) if g.stale(n) || g.nodes_per_cell() != npc => {
+                self.index = Index::Grid(Grid::build(pos, npc));
             }
             _ => {}
         }
@@ -259,23 +275,22 @@ impl<const D: usize> Gng<D> {
 
     #[inline]
     pub(crate) fn nearest2(&self, v: &[f32; D]) -> Nearest2 {
-        match &self.grid {
-            Some(g) => g.nearest2(v, &self.weights),
-            None => linear::nearest2(&self.graph.coords, v, &self.weights, self.weighted),
+        match &self.index {
+            Index::Grid(g) => g.nearest2(v, &self.weights),
+            Index::Linear(s) => s.nearest2(v, &self.weights, self.weighted),
         }
     }
 
     #[inline(always)]
     fn move_towards(&mut self, i: u32, v: &[f32; D], eps: f32) {
-        let iu = i as usize;
-        let mut p = [0.0f32; D];
+        let p = &mut self.graph.pos[i as usize];
         for j in 0..D {
-            let c = &mut self.graph.coords[j][iu];
-            *c += eps * (v[j] - *c);
-            p[j] = *c;
+            p[j] += eps * (v[j] - p[j]);
         }
-        if let Some(g) = &mut self.grid {
-            g.moved(i, &p);
+        let p = *p;
+        match &mut self.index {
+            Index::Linear(s) => s.moved(i, &p),
+            Index::Grid(g) => g.moved(i, &p),
         }
     }
 
@@ -294,10 +309,10 @@ impl<const D: usize> Gng<D> {
         // Step 4, eq. 4 as corrected (ERRATA 1); GNG-U utility (ERRATA 5).
         let metric = self.params.metric;
         let e1 = accumulate(metric, d1);
-        self.graph.error[s1 as usize] += e1 / self.err_scale;
+        self.graph.error[s1 as usize] += e1 * self.err_inv;
         if self.params.utility.is_some() {
             let e2 = accumulate(metric, d2);
-            self.graph.utility[s1 as usize] += (e2 - e1) / self.util_scale;
+            self.graph.utility[s1 as usize] += (e2 - e1) * self.util_inv;
         }
         // Step 5, eqs. 5-6.
         let (eps_b, eps_n) = (self.params.eps_b, self.params.eps_n);
@@ -485,6 +500,9 @@ impl<const D: usize> Gng<D> {
             let s = self.err_scale;
             self.graph.error.iter_mut().for_each(|e| *e *= s);
             self.err_scale = 1.0;
+            self.err_inv = 1.0;
+        } else {
+            self.err_inv = 1.0 / self.err_scale;
         }
         if self.params.utility.is_some() {
             self.util_scale *= self.util_keep;
@@ -492,6 +510,9 @@ impl<const D: usize> Gng<D> {
                 let s = self.util_scale;
                 self.graph.utility.iter_mut().for_each(|u| *u *= s);
                 self.util_scale = 1.0;
+                self.util_inv = 1.0;
+            } else {
+                self.util_inv = 1.0 / self.util_scale;
             }
         }
     }

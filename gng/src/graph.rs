@@ -44,8 +44,8 @@ pub(crate) const FREE: u32 = u32::MAX;
 /// The graph: node attributes in parallel arrays, coordinates per axis.
 #[derive(Debug, Clone)]
 pub(crate) struct Graph<const D: usize> {
-    /// `coords[j][i]`: coordinate `j` of node `i` (structure of arrays).
-    pub coords: [Vec<f32>; D],
+    /// Reference vectors, by dense index.
+    pub pos: Vec<[f32; D]>,
     /// Stored (lazily scaled) error of each node.
     pub error: Vec<f64>,
     /// Stored (lazily scaled) utility of each node.
@@ -60,7 +60,7 @@ pub(crate) struct Graph<const D: usize> {
 impl<const D: usize> Graph<D> {
     pub fn new() -> Self {
         Graph {
-            coords: std::array::from_fn(|_| Vec::new()),
+            pos: Vec::new(),
             error: Vec::new(),
             utility: Vec::new(),
             adj: Vec::new(),
@@ -78,15 +78,13 @@ impl<const D: usize> Graph<D> {
 
     #[inline]
     pub fn position(&self, i: u32) -> [f32; D] {
-        std::array::from_fn(|j| self.coords[j][i as usize])
+        self.pos[i as usize]
     }
 
     /// Appends a node; returns its dense index.
     pub fn add_node(&mut self, pos: &[f32; D], error: f64, utility: f64) -> u32 {
         let i = self.len() as u32;
-        for j in 0..D {
-            self.coords[j].push(pos[j]);
-        }
+        self.pos.push(*pos);
         self.error.push(error);
         self.utility.push(utility);
         self.adj.push(Vec::new());
@@ -157,9 +155,7 @@ impl<const D: usize> Graph<D> {
         s.dense = FREE;
         s.generation = s.generation.wrapping_add(1);
         self.free_slots.push(slot);
-        for j in 0..D {
-            self.coords[j].swap_remove(i as usize);
-        }
+        self.pos.swap_remove(i as usize);
         self.error.swap_remove(i as usize);
         self.utility.swap_remove(i as usize);
         self.adj.swap_remove(i as usize);

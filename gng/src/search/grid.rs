@@ -1,20 +1,28 @@
 //! A growing uniform grid for the nearest-node search, after Fišer, Faigl
 //! & Kulich (2013), "Growing neural gas efficiently", Neurocomputing 104,
-//! section 4: cubic cells over the bounding box of the nodes, about
-//! `nodes_per_cell` nodes per cell, rebuilt finer as the network grows.
+//! section 4: cubic cells over the bounding box of the nodes, rebuilt finer
+//! as the network grows.
+//!
+//! Sizing: the cell edge is chosen so that the *occupied* cells hold about
+//! `nodes_per_cell` nodes on average (first from the box volume, then
+//! refined by counting occupied cells, since GNG nodes of a depth image lie
+//! on a surface and leave most of the box empty).
 //!
 //! Only the first `min(D, 3)` coordinates are gridded; distances use all
 //! `D`, and the search bounds use the gridded ones only (a lower bound of
 //! the full distance), so the result stays exact for any `D`. Cells on the
 //! border of the grid also hold everything beyond it (positions are
 //! clamped), so a node may wander off the box; when too many have, the grid
-//! is rebuilt. Each cell keeps copies of its nodes' positions, so a search
-//! reads contiguous memory.
+//! is rebuilt.
 //!
-//! The search visits shells of cells of growing Chebyshev radius around the
-//! signal's cell, skips cells whose box is farther than the current
-//! second-best, and stops once the second-best is closer than any cell not
-//! visited yet.
+//! Layout: per cell a count, and the first `K` entries (a position copy
+//! plus the node index) inline in one flat array, so a cell of a 3-D grid
+//! is one 64-byte run; further entries spill into a per-cell vector.
+//!
+//! The search visits the signal's cell, then its 26 (or 8, or 2)
+//! neighbours, skipping each whose box is farther than the current
+//! second-best, then wider shells while any unvisited cell could still
+//! hold something closer.
 
 use super::{dist_sq, Nearest2};
 
@@ -26,12 +34,62 @@ struct Entry<const D: usize> {
     idx: u32,
 }
 
-#[derive(Debug, Clone, Copy)]
-struct Loc {
-    cell: u32,
-    slot: u32,
-    outside: bool,
-}
+/// Flag bit of `Grid::home`: the node lies off the grid's box.
+const OUTSIDE: u32 = 1 << 31;
+
+/// Relative safety margin on every search bound (positions are binned
+/// with rounding).
+const MARGIN: f32 = 1.0 - 1e-5;
+
+/// The 26 neighbour offsets: 6 faces, 12 edges, 8 corners.
+const NEIGHBOURS: [(isize, isize, isize); 26] = {
+    let mut out = [(0isize, 0isize, 0isize); 26];
+    let mut k = 0;
+    let mut nonzero = 1;
+    while nonzero <= 3 {
+        let mut z = -1isize;
+        while z <= 1 {
+            let mut y = -1isize;
+            while y <= 1 {
+                let mut x = -1isize;
+                while x <= 1 {
+                    let nz = (x != 0) as usize + (y != 0) as usize + (z != 0) as usize;
+                    if nz == nonzero {
+                        out[k] = (x, y, z);
+                        k += 1;
+                    }
+                    x += 1;
+                }
+                y += 1;
+            }
+            z += 1;
+        }
+        nonzero += 1;
+    }
+    out
+};
+
+/// For each neighbour, which of `[lo_x, hi_x, lo_y, hi_y, lo_z, hi_z, 0]`
+/// add up to its gap.
+const NEIGHBOUR_GAPS: [[u8; 3]; 26] = {
+    let mut out = [[6u8; 3]; 26];
+    let mut k = 0;
+    while k < 26 {
+        let (x, y, z) = NEIGHBOURS[k];
+        let o = [x, y, z];
+        let mut j = 0;
+        while j < 3 {
+            out[k][j] = match o[j] {
+                0 => 6,
+                -1 => 2 * j as u8,
+                _ => 2 * j as u8 + 1,
+            };
+            j += 1;
+        }
+        k += 1;
+    }
+    out
+};
 
 /// The grid; see the module docs.
 #[derive(Debug, Clone)]
@@ -42,37 +100,64 @@ pub(crate) struct Grid<const D: usize> {
     cell: f32,
     inv: f32,
     dims: [usize; G],
-    cells: Vec<Vec<Entry<D>>>,
-    loc: Vec<Loc>,
+    /// `dims - 1`, as `i32`.
+    max: [i32; G],
+    stride: [usize; G],
+    /// Flat index offsets of the 26 neighbours (see [`NEIGHBOURS`]).
+    nb_off: [isize; 26],
+    count: Vec<u32>,
+    inline: Vec<Entry<D>>,
+    spill: Vec<Vec<Entry<D>>>,
+    /// Per node: its cell, with [`OUTSIDE`] set if it lies off the box.
+    home: Vec<u32>,
     outside: usize,
     built_for: usize,
     nodes_per_cell: f32,
 }
 
 impl<const D: usize> Grid<D> {
-    /// Builds a grid over the given node positions (`coords[j][i]`).
-    pub fn build(coords: &[Vec<f32>; D], nodes_per_cell: f32) -> Self {
+    /// Entries kept inline per cell (one 64-byte run for `D = 3`).
+    const K: usize = if 64 / (4 * D + 4) > 0 {
+        64 / (4 * D + 4)
+    } else {
+        1
+    };
+
+    /// Builds a grid over the given node positions.
+    pub fn build(pos: &[[f32; D]], nodes_per_cell: f32) -> Self {
         let g = D.min(G);
-        let n = coords.first().map_or(0, Vec::len);
+        let n = pos.len();
         let mut lo = [0.0f32; G];
         let mut hi = [0.0f32; G];
-        for j in 0..g {
-            let (mut a, mut b) = (f32::INFINITY, f32::NEG_INFINITY);
-            for &x in &coords[j] {
-                a = a.min(x);
-                b = b.max(x);
+        if n > 0 {
+            lo = [f32::INFINITY; G];
+            hi = [f32::NEG_INFINITY; G];
+            for p in pos {
+                for j in 0..g {
+                    lo[j] = lo[j].min(p[j]);
+                    hi[j] = hi[j].max(p[j]);
+                }
             }
-            if n == 0 {
-                (a, b) = (0.0, 0.0);
-            }
-            lo[j] = a;
-            hi[j] = b;
         }
         let max_ext = (0..g).map(|j| hi[j] - lo[j]).fold(0.0f32, f32::max);
         let target = ((n as f32 / nodes_per_cell).ceil() as usize).max(1);
-        let mut origin = [0.0f32; G];
-        let mut dims = [1usize; G];
-        let mut cell = 1.0f32;
+        let mut grid = Grid {
+            g,
+            origin: lo,
+            cell: 1.0,
+            inv: 1.0,
+            dims: [1; G],
+            max: [0; G],
+            stride: [1; G],
+            nb_off: [0; 26],
+            count: Vec::new(),
+            inline: Vec::new(),
+            spill: Vec::new(),
+            home: Vec::with_capacity(n),
+            outside: 0,
+            built_for: n.max(1),
+            nodes_per_cell,
+        };
         if max_ext > 0.0 && target > 1 {
             // Pad the box a little so nodes on its faces are inside.
             let pad = max_ext * 0.01;
@@ -80,54 +165,79 @@ impl<const D: usize> Grid<D> {
             let mut live = 0;
             let mut vol = 1.0f64;
             for j in 0..g {
+                grid.origin[j] = lo[j] - pad;
                 let e = hi[j] - lo[j];
                 if e > max_ext * 1e-3 {
                     ext[j] = e + 2.0 * pad;
-                    origin[j] = lo[j] - pad;
                     vol *= f64::from(ext[j]);
                     live += 1;
-                } else {
-                    origin[j] = lo[j] - pad;
                 }
             }
+            let max_cells = (16 * n).max(64);
             let mut s = (vol / target as f64).powf(1.0 / f64::from(live)) as f32;
-            loop {
-                let mut total = 1usize;
-                for j in 0..g {
-                    dims[j] = if ext[j] > 0.0 {
-                        ((ext[j] / s).ceil() as usize).max(1)
-                    } else {
-                        1
-                    };
-                    total = total.saturating_mul(dims[j]);
+            let mut counts = Vec::new();
+            for round in 0..4 {
+                // the cell edge `s`, coarsened until the cell count is sane
+                loop {
+                    let mut total = 1usize;
+                    for j in 0..g {
+                        grid.dims[j] = if ext[j] > 0.0 {
+                            ((ext[j] / s).ceil() as usize).max(1)
+                        } else {
+                            1
+                        };
+                        total = total.saturating_mul(grid.dims[j]);
+                    }
+                    if total <= max_cells {
+                        break;
+                    }
+                    s *= 1.1;
                 }
-                if total <= 4 * target + 64 {
+                grid.set_cell(s);
+                if round == 3 {
                     break;
                 }
-                s *= 1.25;
+                // occupancy of the non-empty cells
+                counts.clear();
+                counts.resize(grid.dims.iter().product(), 0u32);
+                let mut occupied = 0usize;
+                for p in pos {
+                    let c = grid.cell_of(p).0;
+                    occupied += usize::from(counts[c] == 0);
+                    counts[c] += 1;
+                }
+                let m = n as f32 / occupied.max(1) as f32;
+                if m <= nodes_per_cell * 1.25 {
+                    break;
+                }
+                s *= (nodes_per_cell / m).sqrt();
             }
-            cell = s;
-        } else {
-            origin[..g].copy_from_slice(&lo[..g]);
         }
-        let total: usize = dims.iter().product();
-        let mut grid = Grid {
-            g,
-            origin,
-            cell,
-            inv: 1.0 / cell,
-            dims,
-            cells: vec![Vec::new(); total],
-            loc: Vec::with_capacity(n),
-            outside: 0,
-            built_for: n.max(1),
-            nodes_per_cell,
-        };
-        for i in 0..n {
-            let p: [f32; D] = std::array::from_fn(|j| coords[j][i]);
-            grid.add(i as u32, &p);
+        grid.set_cell(grid.cell);
+        let total: usize = grid.dims.iter().product();
+        grid.count = vec![0; total];
+        grid.inline = vec![
+            Entry {
+                pos: [0.0; D],
+                idx: u32::MAX
+            };
+            total * Self::K
+        ];
+        grid.spill = vec![Vec::new(); total];
+        for (i, p) in pos.iter().enumerate() {
+            grid.add(i as u32, p);
         }
         grid
+    }
+
+    fn set_cell(&mut self, s: f32) {
+        self.cell = s;
+        self.inv = 1.0 / s;
+        self.stride = [1, self.dims[0], self.dims[0] * self.dims[1]];
+        self.max = std::array::from_fn(|j| self.dims[j] as i32 - 1);
+        for (k, &(x, y, z)) in NEIGHBOURS.iter().enumerate() {
+            self.nb_off[k] = x + y * self.stride[1] as isize + z * self.stride[2] as isize;
+        }
     }
 
     /// Whether the grid no longer fits the network (grown, shrunk, or
@@ -142,182 +252,323 @@ impl<const D: usize> Grid<D> {
     }
 
     #[inline(always)]
-    fn axis_cell(&self, j: usize, x: f32) -> (usize, bool) {
-        let t = ((x - self.origin[j]) * self.inv).floor();
-        let max = self.dims[j] - 1;
-        if t < 0.0 {
-            (0, true)
-        } else if t > max as f32 {
-            (max, true)
-        } else {
-            ((t as usize).min(max), false)
-        }
-    }
-
-    #[inline(always)]
     fn cell_of(&self, p: &[f32; D]) -> (usize, [usize; G], bool) {
         let mut c = [0usize; G];
         let mut out = false;
         for j in 0..self.g {
-            let (cj, o) = self.axis_cell(j, p[j]);
-            c[j] = cj;
-            out |= o;
+            let t = (p[j] - self.origin[j]) * self.inv;
+            // truncation is floor for t >= 0; t < 0 clamps to cell 0
+            let k = t as i32;
+            out |= (t < 0.0) | (k > self.max[j]);
+            c[j] = k.clamp(0, self.max[j]) as usize;
         }
-        (self.flat(&c), c, out)
+        let flat = c[0] + self.stride[1] * c[1] + self.stride[2] * c[2];
+        (flat, c, out)
     }
 
     #[inline(always)]
-    fn flat(&self, c: &[usize; G]) -> usize {
-        c[0] + self.dims[0] * (c[1] + self.dims[1] * c[2])
-    }
-
-    /// Registers node `i` (which must be `self.loc.len()`) at `p`.
-    pub fn add(&mut self, i: u32, p: &[f32; D]) {
-        debug_assert_eq!(i as usize, self.loc.len());
-        let (cell, _, out) = self.cell_of(p);
-        let slot = self.cells[cell].len() as u32;
-        self.cells[cell].push(Entry { pos: *p, idx: i });
-        self.loc.push(Loc {
-            cell: cell as u32,
-            slot,
-            outside: out,
-        });
-        self.outside += usize::from(out);
-    }
-
-    fn detach(&mut self, i: u32) {
-        let Loc { cell, slot, .. } = self.loc[i as usize];
-        let list = &mut self.cells[cell as usize];
-        list.swap_remove(slot as usize);
-        if let Some(moved) = list.get(slot as usize) {
-            self.loc[moved.idx as usize].slot = slot;
+    fn entry_mut(&mut self, cell: usize, slot: usize) -> &mut Entry<D> {
+        if slot < Self::K {
+            &mut self.inline[cell * Self::K + slot]
+        } else {
+            &mut self.spill[cell][slot - Self::K]
         }
+    }
+
+    fn push(&mut self, cell: usize, e: Entry<D>) -> u32 {
+        let slot = self.count[cell] as usize;
+        if slot < Self::K {
+            self.inline[cell * Self::K + slot] = e;
+        } else {
+            self.spill[cell].push(e);
+        }
+        self.count[cell] += 1;
+        slot as u32
+    }
+
+    /// Registers node `i` (the next index) at `p`.
+    pub fn add(&mut self, i: u32, p: &[f32; D]) {
+        debug_assert_eq!(i as usize, self.home.len());
+        let (cell, _, out) = self.cell_of(p);
+        self.push(cell, Entry { pos: *p, idx: i });
+        self.outside += usize::from(out);
+        self.home.push(cell as u32 | if out { OUTSIDE } else { 0 });
+    }
+
+    /// The slot of node `i` in `cell`.
+    #[inline(always)]
+    fn find(&self, cell: usize, i: u32) -> usize {
+        let n = self.count[cell] as usize;
+        let base = cell * Self::K;
+        for (k, e) in self.inline[base..base + n.min(Self::K)].iter().enumerate() {
+            if e.idx == i {
+                return k;
+            }
+        }
+        self.spill[cell]
+            .iter()
+            .position(|e| e.idx == i)
+            .map_or(usize::MAX, |k| k + Self::K)
+    }
+
+    /// Takes the entry at `slot` out of `cell` (the cell's last entry fills
+    /// the hole).
+    fn take(&mut self, cell: usize, slot: usize) {
+        let last = self.count[cell] as usize - 1;
+        if slot != last {
+            let moved = *self.entry_mut(cell, last);
+            *self.entry_mut(cell, slot) = moved;
+        }
+        if last >= Self::K {
+            self.spill[cell].pop();
+        }
+        self.count[cell] -= 1;
     }
 
     /// Node `i` moved to `p`.
     #[inline]
     pub fn moved(&mut self, i: u32, p: &[f32; D]) {
         let (cell, _, out) = self.cell_of(p);
-        let loc = self.loc[i as usize];
-        if loc.outside != out {
+        let home = self.home[i as usize];
+        let cell0 = (home & !OUTSIDE) as usize;
+        let out0 = home & OUTSIDE != 0;
+        if out0 != out {
             if out {
                 self.outside += 1;
             } else {
                 self.outside -= 1;
             }
         }
-        if loc.cell as usize == cell {
-            self.cells[cell][loc.slot as usize].pos = *p;
-            self.loc[i as usize].outside = out;
-            return;
+        let slot = self.find(cell0, i);
+        if cell0 == cell {
+            self.entry_mut(cell, slot).pos = *p;
+        } else {
+            self.take(cell0, slot);
+            self.push(cell, Entry { pos: *p, idx: i });
         }
-        self.detach(i);
-        let slot = self.cells[cell].len() as u32;
-        self.cells[cell].push(Entry { pos: *p, idx: i });
-        self.loc[i as usize] = Loc {
-            cell: cell as u32,
-            slot,
-            outside: out,
-        };
+        self.home[i as usize] = cell as u32 | if out { OUTSIDE } else { 0 };
     }
 
-    /// Node `i` was removed and, if `moved_from` is set, the node with that
-    /// index was renumbered to `i` (see `Graph::remove_isolated_node`).
-    pub fn removed(&mut self, i: u32, moved_from: Option<u32>) {
-        self.detach(i);
-        if self.loc[i as usize].outside {
-            self.outside -= 1;
+    /// Node `i` was removed; if `renamed` is `Some(last)`, node `last` was
+    /// renumbered to `i` (see `Graph::remove_isolated_node`).
+    pub fn removed(&mut self, i: u32, renamed: Option<u32>) {
+        let home = self.home[i as usize];
+        let cell = (home & !OUTSIDE) as usize;
+        let slot = self.find(cell, i);
+        self.take(cell, slot);
+        self.outside -= usize::from(home & OUTSIDE != 0);
+        self.home.swap_remove(i as usize);
+        if let Some(last) = renamed {
+            let cell = (self.home[i as usize] & !OUTSIDE) as usize;
+            let slot = self.find(cell, last);
+            self.entry_mut(cell, slot).idx = i;
         }
-        self.loc.swap_remove(i as usize);
-        if moved_from.is_some() {
-            let Loc { cell, slot, .. } = self.loc[i as usize];
-            self.cells[cell as usize][slot as usize].idx = i;
+    }
+
+    #[inline(always)]
+    fn scan_cell(&self, cell: usize, v: &[f32; D], w: &[f32; D], best: &mut Nearest2) {
+        let n = self.count[cell] as usize;
+        let base = cell * Self::K;
+        for e in &self.inline[base..base + n.min(Self::K)] {
+            best.offer_any(dist_sq(v, &e.pos, w), e.idx);
         }
+        if n > Self::K {
+            for e in &self.spill[cell] {
+                best.offer_any(dist_sq(v, &e.pos, w), e.idx);
+            }
+        }
+    }
+
+    /// Squared, weighted, conservative gap from `v` to the cell at offset
+    /// `o` from `c0` along axis `j` (0 for `o = 0`).
+    #[inline(always)]
+    fn gap_sq(&self, j: usize, c0: usize, o: isize, v: f32, w: f32, slack: f32) -> f32 {
+        let gap = match o.cmp(&0) {
+            std::cmp::Ordering::Equal => return 0.0,
+            std::cmp::Ordering::Less => {
+                v - (self.origin[j] + (c0 as isize + o + 1) as f32 * self.cell)
+            }
+            std::cmp::Ordering::Greater => {
+                self.origin[j] + (c0 as isize + o) as f32 * self.cell - v
+            }
+        };
+        let t = (gap - slack).max(0.0) * w;
+        t * t
     }
 
     /// Exact nearest and second-nearest node of `v`.
     pub fn nearest2(&self, v: &[f32; D], w: &[f32; D]) -> Nearest2 {
         let mut best = Nearest2::empty();
-        let (_, c0, _) = self.cell_of(v);
+        let (flat0, c0, _) = self.cell_of(v);
         let slack = self.cell * 1e-3;
-        let mut r = 0usize;
+        let mut wg = [1.0f32; G];
+        let mut vg = [0.0f32; G];
+        for j in 0..self.g {
+            wg[j] = w[j];
+            vg[j] = v[j];
+        }
+        // gap to the neighbouring cell below / above, per axis
+        let mut lo1 = [f32::INFINITY; G];
+        let mut hi1 = [f32::INFINITY; G];
+        for j in 0..self.g {
+            if c0[j] > 0 {
+                lo1[j] = self.gap_sq(j, c0[j], -1, vg[j], wg[j], slack);
+            }
+            if c0[j] + 1 < self.dims[j] {
+                hi1[j] = self.gap_sq(j, c0[j], 1, vg[j], wg[j], slack);
+            }
+        }
+        // Shell 0, then the 2x2x2 block of cells toward the corner of the
+        // signal's cell it is nearest to: everything outside the block is
+        // at least half a cell away.
+        self.scan_cell(flat0, v, w, &mut best);
+        let mut near = [f32::INFINITY; G];
+        let mut far = [f32::INFINITY; G];
+        let mut outer = [f32::INFINITY; G];
+        let mut dir = [0isize; G];
+        for j in 0..self.g {
+            let up = hi1[j] <= lo1[j];
+            (near[j], far[j], dir[j]) = if up {
+                (hi1[j], lo1[j], 1)
+            } else {
+                (lo1[j], hi1[j], -1)
+            };
+            if near[j] < f32::INFINITY {
+                let o = if up { 2 } else { -2 };
+                if (c0[j] as isize + o) >= 0 && ((c0[j] as isize + o) as usize) < self.dims[j] {
+                    outer[j] = self.gap_sq(j, c0[j], o, vg[j], wg[j], slack);
+                }
+            }
+        }
+        for bits in 1usize..8 {
+            let mut lb = 0.0f32;
+            let mut off = 0isize;
+            for j in 0..G {
+                if bits >> j & 1 == 1 {
+                    lb += near[j];
+                    off += dir[j] * self.stride[j] as isize;
+                }
+            }
+            if lb == f32::INFINITY || lb * MARGIN > best.d2 {
+                continue;
+            }
+            let cell = (flat0 as isize + off) as usize;
+            if self.count[cell] != 0 {
+                self.scan_cell(cell, v, w, &mut best);
+            }
+        }
+        let mut bound = f32::INFINITY;
+        for j in 0..self.g {
+            bound = bound.min(far[j]).min(outer[j]);
+        }
+        if bound == f32::INFINITY || best.d2 < bound * MARGIN {
+            return best;
+        }
+        // the rest of shell 1, faces first, then edges, then corners; a
+        // missing neighbour (off the grid) has an infinite gap
+        let gaps = [lo1[0], hi1[0], lo1[1], hi1[1], lo1[2], hi1[2], 0.0];
+        for (k, ix) in NEIGHBOUR_GAPS.iter().enumerate() {
+            let (x, y, z) = NEIGHBOURS[k];
+            if (x == 0 || x == dir[0]) && (y == 0 || y == dir[1]) && (z == 0 || z == dir[2]) {
+                continue; // in the block
+            }
+            let lb = gaps[ix[0] as usize] + gaps[ix[1] as usize] + gaps[ix[2] as usize];
+            if lb == f32::INFINITY || lb * MARGIN > best.d2 {
+                continue;
+            }
+            let cell = (flat0 as isize + self.nb_off[k]) as usize;
+            if self.count[cell] != 0 {
+                self.scan_cell(cell, v, w, &mut best);
+            }
+        }
+        // wider shells
+        let mut r = 1usize;
         loop {
             let mut lo = [0usize; G];
             let mut hi = [0usize; G];
+            let mut bound = f32::INFINITY;
             for j in 0..G {
                 lo[j] = c0[j].saturating_sub(r);
                 hi[j] = (c0[j] + r).min(self.dims[j] - 1);
-            }
-            for z in lo[2]..=hi[2] {
-                let z_edge = z.abs_diff(c0[2]) == r;
-                for y in lo[1]..=hi[1] {
-                    if z_edge || y.abs_diff(c0[1]) == r {
-                        for x in lo[0]..=hi[0] {
-                            self.visit(&[x, y, z], v, w, slack, &mut best);
-                        }
-                    } else {
-                        if c0[0] >= r {
-                            self.visit(&[c0[0] - r, y, z], v, w, slack, &mut best);
-                        }
-                        if r > 0 && c0[0] + r < self.dims[0] {
-                            self.visit(&[c0[0] + r, y, z], v, w, slack, &mut best);
-                        }
+                if j < self.g {
+                    if lo[j] > 0 {
+                        let o = lo[j] as isize - c0[j] as isize - 1;
+                        bound = bound.min(self.gap_sq(j, c0[j], o, vg[j], wg[j], slack));
+                    }
+                    if hi[j] + 1 < self.dims[j] {
+                        let o = (hi[j] + 1 - c0[j]) as isize;
+                        bound = bound.min(self.gap_sq(j, c0[j], o, vg[j], wg[j], slack));
                     }
                 }
             }
-            // Lower bound on the distance to any cell outside the visited box.
-            let mut bound = f32::INFINITY;
-            for j in 0..self.g {
-                if lo[j] > 0 {
-                    let face = self.origin[j] + lo[j] as f32 * self.cell;
-                    let gap = (v[j] - face - slack).max(0.0) * w[j];
-                    bound = bound.min(gap * gap);
-                }
-                if hi[j] + 1 < self.dims[j] {
-                    let face = self.origin[j] + (hi[j] + 1) as f32 * self.cell;
-                    let gap = (face - v[j] - slack).max(0.0) * w[j];
-                    bound = bound.min(gap * gap);
-                }
-            }
-            if bound == f32::INFINITY {
-                return best; // every cell visited
-            }
-            if best.d2 < bound * (1.0 - 1e-5) {
+            if bound == f32::INFINITY || best.d2 < bound * MARGIN {
                 return best;
             }
             r += 1;
+            self.shell(r, &c0, &vg, &wg, slack, v, w, &mut best);
         }
     }
 
-    #[inline(always)]
-    fn visit(&self, c: &[usize; G], v: &[f32; D], w: &[f32; D], slack: f32, best: &mut Nearest2) {
-        let list = &self.cells[self.flat(c)];
-        if list.is_empty() {
-            return;
-        }
-        if best.i2 != u32::MAX {
-            // Skip the cell if its box is farther than the second-best.
-            let mut lb = 0.0f32;
-            for j in 0..self.g {
-                let a = if c[j] == 0 {
-                    f32::NEG_INFINITY
+    /// Visits the cells at Chebyshev distance exactly `r` from `c0`.
+    #[allow(clippy::too_many_arguments)]
+    fn shell(
+        &self,
+        r: usize,
+        c0: &[usize; G],
+        vg: &[f32; G],
+        wg: &[f32; G],
+        slack: f32,
+        v: &[f32; D],
+        w: &[f32; D],
+        best: &mut Nearest2,
+    ) {
+        let ri = r as isize;
+        let range = |j: usize| -> (isize, isize) {
+            let lo = -(c0[j].min(r) as isize);
+            let hi = (self.dims[j] - 1 - c0[j]).min(r) as isize;
+            (lo, hi)
+        };
+        let (zl, zh) = range(2);
+        let (yl, yh) = range(1);
+        let (xl, xh) = range(0);
+        for dz in zl..=zh {
+            let gz = if self.g > 2 {
+                self.gap_sq(2, c0[2], dz, vg[2], wg[2], slack)
+            } else {
+                0.0
+            };
+            for dy in yl..=yh {
+                let gy = if self.g > 1 {
+                    self.gap_sq(1, c0[1], dy, vg[1], wg[1], slack)
                 } else {
-                    self.origin[j] + c[j] as f32 * self.cell
+                    0.0
                 };
-                let b = if c[j] + 1 == self.dims[j] {
-                    f32::INFINITY
+                if (gz + gy) * MARGIN > best.d2 {
+                    continue;
+                }
+                let edge = dz.abs() == ri || dy.abs() == ri;
+                let row = (c0[2] as isize + dz) as usize * self.stride[2]
+                    + (c0[1] as isize + dy) as usize * self.stride[1];
+                let mut visit = |dx: isize| {
+                    let gx = self.gap_sq(0, c0[0], dx, vg[0], wg[0], slack);
+                    let cell = row + (c0[0] as isize + dx) as usize;
+                    if (gz + gy + gx) * MARGIN <= best.d2 && self.count[cell] != 0 {
+                        self.scan_cell(cell, v, w, best);
+                    }
+                };
+                if edge {
+                    for dx in xl..=xh {
+                        visit(dx);
+                    }
                 } else {
-                    self.origin[j] + (c[j] + 1) as f32 * self.cell
-                };
-                let gap = ((a - v[j]).max(v[j] - b) - slack).max(0.0) * w[j];
-                lb += gap * gap;
+                    if xl == -ri {
+                        visit(-ri);
+                    }
+                    if xh == ri {
+                        visit(ri);
+                    }
+                }
             }
-            if lb * (1.0 - 1e-5) > best.d2 {
-                return;
-            }
-        }
-        for e in list {
-            best.offer_any(dist_sq(v, &e.pos, w), e.idx);
         }
     }
 }

@@ -7,17 +7,51 @@ use super::Nearest2;
 
 const CHUNK: usize = 16;
 
-/// Nearest and second-nearest of `v` among all nodes.
-pub(crate) fn nearest2<const D: usize>(
-    coords: &[Vec<f32>; D],
-    v: &[f32; D],
-    w: &[f32; D],
-    weighted: bool,
-) -> Nearest2 {
-    if weighted {
-        scan::<D, true>(coords, v, w)
-    } else {
-        scan::<D, false>(coords, v, w)
+/// A copy of the node positions, one array per axis.
+#[derive(Debug, Clone)]
+pub(crate) struct Soa<const D: usize> {
+    coords: [Vec<f32>; D],
+}
+
+impl<const D: usize> Soa<D> {
+    /// Copies the given positions.
+    pub fn build(pos: &[[f32; D]]) -> Self {
+        Soa {
+            coords: std::array::from_fn(|j| pos.iter().map(|p| p[j]).collect()),
+        }
+    }
+
+    /// Appends node `i` (the next index) at `p`.
+    #[inline]
+    pub fn add(&mut self, p: &[f32; D]) {
+        for j in 0..D {
+            self.coords[j].push(p[j]);
+        }
+    }
+
+    /// Node `i` moved to `p`.
+    #[inline(always)]
+    pub fn moved(&mut self, i: u32, p: &[f32; D]) {
+        for j in 0..D {
+            self.coords[j][i as usize] = p[j];
+        }
+    }
+
+    /// Node `i` was removed, the last one moved into its place.
+    pub fn removed(&mut self, i: u32) {
+        for j in 0..D {
+            self.coords[j].swap_remove(i as usize);
+        }
+    }
+
+    /// Nearest and second-nearest of `v` among all nodes.
+    #[inline]
+    pub fn nearest2(&self, v: &[f32; D], w: &[f32; D], weighted: bool) -> Nearest2 {
+        if weighted {
+            scan::<D, true>(&self.coords, v, w)
+        } else {
+            scan::<D, false>(&self.coords, v, w)
+        }
     }
 }
 
