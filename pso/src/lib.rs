@@ -62,6 +62,8 @@ pub mod functions;
 mod init;
 mod params;
 mod problem;
+#[cfg(test)]
+mod reference;
 mod result;
 mod solver;
 mod stream;

@@ -89,8 +89,9 @@ fn step_particle<const REFLECT: bool>(
         let nx = xj + vj;
         let (lo, hi) = (lower[j], upper[j]);
         let (nx, vj) = if REFLECT {
+            // mirror at the violated bound, reverse the velocity component
             let m = if nx < lo { lo + lo - nx } else { nx };
-            let m = if m > hi { hi + hi - m } else { m };
+            let m = if nx > hi { hi + hi - nx } else { m };
             let flip = if m == nx { vj } else { -vj };
             // a step longer than the range can still overshoot: clamp
             let m = if m < lo { lo } else { m };
