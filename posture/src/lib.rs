@@ -13,6 +13,7 @@ mod label;
 mod plane;
 mod sequence;
 mod skeleton;
+pub mod synth;
 
 pub use camera::Intrinsics;
 pub use condition::{
@@ -33,3 +34,8 @@ pub use sequence::{
     JOINTS_HEADER, LABELS_HEADER,
 };
 pub use skeleton::{JointSet, Skeleton};
+pub use synth::{
+    render_sequence, BodyShape, Bvh, CameraPlacement, NoiseModel, RenderConfig, RenderSummary,
+    RenderedFrame, SyntheticScene, DETACHED_FIRST_FRAME_JUMP, EXAMPLE_BVH,
+    HEAD_CENTRE_ABOVE_HEAD_BONE,
+};

@@ -1,0 +1,128 @@
+//! A synthetic depth camera: BVH motion, a capsule body, a pinhole camera, a
+//! floor and a wall, and a Kinect-like noise model, written as a sequence
+//! folder with ground-truth joints.
+//!
+//! - [`Bvh`] reads a BVH file (`bvh.rs`) and maps its bones to the 16 joints
+//!   of the sequence format (`mapping.rs`; the table is in
+//!   [`Bvh`]'s docs).
+//! - The body is a union of capsules along the bones (`body.rs`, radii per
+//!   bone in [`BodyShape`]'s docs).
+//! - [`CameraPlacement`] puts the camera relative to the subject's start
+//!   position; [`SyntheticScene`] ray-casts the body, floor and wall per pixel
+//!   (`render.rs`) and applies the [`NoiseModel`] (`noise.rs`).
+//! - Because the tracker's initial step needs a T-pose and most CMU clips do
+//!   not start with one, the scene starts with a T-pose built from the first
+//!   frame of motion and blends it into the motion (`tpose.rs`).
+//! - [`render_sequence`] writes it all as a sequence folder.
+//!
+//! Joint mapping (person's own left and right; the Character Creator `L`
+//! bones are the left, checked on every clip):
+//! shoulders = upper-arm bone heads, elbows = forearm heads, hands = hand
+//! (wrist) bone heads, hips = thigh heads, knees = calf heads, feet = foot
+//! (ankle) bone heads; `center_shoulder` and `center_hip` the midpoints of
+//! left and right, `center_torso` the midpoint of those two; `head` the centre
+//! of the head, [`HEAD_CENTRE_ABOVE_HEAD_BONE`] above the head bone's head
+//! along the head's up axis.
+
+mod body;
+mod bvh;
+mod bvh_parse;
+mod config;
+mod mapping;
+mod noise;
+mod placement;
+mod render;
+mod scene;
+mod tpose;
+
+use std::path::Path;
+
+pub use body::BodyShape;
+pub use bvh::Bvh;
+pub use config::{RenderConfig, DETACHED_FIRST_FRAME_JUMP};
+pub use mapping::HEAD_CENTRE_ABOVE_HEAD_BONE;
+pub use noise::NoiseModel;
+pub use placement::CameraPlacement;
+pub use scene::{RenderedFrame, SyntheticScene};
+
+use crate::{Error, SequenceMeta, SequenceWriter};
+
+/// A tiny humanoid BVH for examples and tests: 21 joints with the original
+/// CMU/MotionBuilder names (`Hips`, `LeftUpLeg`, `LeftArm`, ...),
+/// centimetres, Y up, facing +Z; 3 frames at 30 fps: a T-pose, then the arms
+/// lowering and the legs opening while the root moves forward.
+pub const EXAMPLE_BVH: &str = include_str!("example.bvh");
+
+/// What [`render_sequence`] wrote.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RenderSummary {
+    /// Frames written (`depth/000000.png` ..).
+    pub frames: usize,
+    /// Leading frames that are the T-pose and its blend into the motion.
+    pub tpose_frames: usize,
+    /// Frames per second.
+    pub fps: f64,
+    /// The BVH frame of the first frame of motion.
+    pub first_source_frame: Option<usize>,
+    /// Frames whose 16 joints all project inside the image.
+    pub frames_in_view: usize,
+    /// Nearest and farthest depth of `center_hip` over the frames, metres.
+    pub hip_depth_range: (f32, f32),
+}
+
+/// Renders every frame of `bvh` with `cfg` into a new sequence folder
+/// `out_dir`: `intrinsics.json`, `depth/NNNNNN.png`, `background.png`,
+/// `joints.csv` (all 16 joints every frame, camera frame) and
+/// `sequence.json` (fps, floor plane, provenance). A folder that already
+/// holds a sequence is refused ([`SequenceWriter::create`]).
+pub fn render_sequence(
+    bvh: &Bvh,
+    cfg: &RenderConfig,
+    out_dir: &Path,
+) -> Result<RenderSummary, Error> {
+    let scene = SyntheticScene::new(bvh, cfg)?;
+    let source = format!(
+        "synthetic: {} rendered by posture::synth (capsule body, height x{}, girth x{}; camera {} m \
+         away, {} m high, yaw {} deg, pitch {} deg; seed {}); frames 0-{} are a T-pose and its \
+         blend into the motion, then BVH frames {}.. every {}",
+        bvh.path().display(),
+        cfg.body.height_scale,
+        cfg.body.girth_scale,
+        cfg.camera.distance,
+        cfg.camera.height,
+        cfg.camera.yaw_deg,
+        cfg.camera.pitch_deg,
+        cfg.seed,
+        scene.tpose_frames().saturating_sub(1),
+        scene.source_frame(scene.tpose_frames()).unwrap_or(0),
+        cfg.frame_step,
+    );
+    let meta = SequenceMeta {
+        fps: Some(scene.fps()),
+        floor: Some(scene.floor_plane().coefficients()),
+        source: Some(source),
+    };
+    let mut writer = SequenceWriter::create(out_dir, &scene.intrinsics(), &meta)?;
+    writer.write_background(&scene.background())?;
+    let mut joints = Vec::with_capacity(scene.frame_count());
+    let mut in_view = 0;
+    let mut range = (f32::INFINITY, f32::NEG_INFINITY);
+    for i in 0..scene.frame_count() {
+        let frame = scene.render(i)?;
+        let n = writer.write_frame(&frame.depth)?;
+        if let Some(hip) = frame.joints.get(crate::Joint::CenterHip) {
+            range = (range.0.min(hip.z), range.1.max(hip.z));
+        }
+        in_view += usize::from(scene.joints_in_view(i)?);
+        joints.push((n, frame.joints));
+    }
+    writer.finish(Some(&joints), None)?;
+    Ok(RenderSummary {
+        frames: scene.frame_count(),
+        tpose_frames: scene.tpose_frames(),
+        fps: scene.fps(),
+        first_source_frame: scene.source_frame(scene.tpose_frames()),
+        frames_in_view: in_view,
+        hip_depth_range: range,
+    })
+}

@@ -1,0 +1,294 @@
+//! A posed body, a floor and a wall seen by a pinhole depth camera.
+
+use glam::DVec3;
+use rand::SeedableRng;
+use rand_pcg::Pcg64Mcg;
+
+use super::body::{capsules, Capsule, CapsuleF};
+use super::bvh::Bvh;
+use super::config::{RenderConfig, DETACHED_FIRST_FRAME_JUMP};
+use super::mapping::{lm, Landmarks};
+use super::placement::CameraPose;
+use super::render::Rays;
+use super::tpose;
+use crate::{DepthImage, Error, Intrinsics, JointSet, Plane};
+
+/// One rendered frame: the depth image and the ground-truth joints.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RenderedFrame {
+    /// The noisy depth image.
+    pub depth: DepthImage,
+    /// All 16 joints, camera frame, metres.
+    pub joints: JointSet,
+}
+
+/// A BVH motion placed in front of a synthetic depth camera, ready to render
+/// frame by frame.
+///
+/// Output frames are, in order: [`RenderConfig::tpose_hold`] frames of a
+/// T-pose built from the first frame of motion (same bone lengths, standing
+/// where that frame stands), [`RenderConfig::tpose_blend`] frames blending
+/// from it into that frame, then every [`RenderConfig::frame_step`]-th BVH
+/// frame from the first frame of motion; at most [`RenderConfig::max_frames`]
+/// in all. The body is scaled by [`BodyShape::height_scale`](crate::BodyShape)
+/// about its start position on the floor. The floor is the horizontal plane
+/// through the lowest point the body's surface reaches in the motion.
+///
+/// ```
+/// use posture::{Bvh, Joint, NoiseModel, RenderConfig, SyntheticScene};
+/// # fn main() -> Result<(), posture::Error> {
+/// let bvh = Bvh::parse(posture::EXAMPLE_BVH)?;
+/// let cfg = RenderConfig { width: 160, height: 120, focal: 142.9, noise: NoiseModel::none(),
+///                          ..RenderConfig::default() };
+/// let scene = SyntheticScene::new(&bvh, &cfg)?;
+/// let frame = scene.render(0)?;           // the T-pose
+/// let hip = frame.joints.get(Joint::CenterHip).unwrap();
+/// assert!((hip.z - 3.0).abs() < 0.2);      // 3 m in front of the camera
+/// let (u, v) = scene.intrinsics().project(hip).unwrap();
+/// let depth = frame.depth.get(u as u32, v as u32).unwrap();
+/// assert!(depth > 2_800 && depth < 3_000); // the belly, nearer than the hip joint
+/// # Ok(()) }
+/// ```
+#[derive(Debug, Clone)]
+pub struct SyntheticScene {
+    cfg: RenderConfig,
+    k: Intrinsics,
+    rays: Rays,
+    camera: CameraPose,
+    frames: Vec<Landmarks>,
+    source: Vec<Option<usize>>,
+    tpose_frames: usize,
+    radius_scale: f64,
+    floor: Plane,
+    background: Vec<f32>,
+    fps: f64,
+}
+
+/// The noise seed of output frame `frame` (`u64::MAX`: the background).
+fn frame_seed(seed: u64, frame: u64) -> u64 {
+    // SplitMix64 finaliser (Steele et al., OOPSLA 2014) of the pair
+    let mut z = seed ^ frame.wrapping_add(1).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// The lowest y of a body's surface.
+fn lowest(l: &Landmarks, radius_scale: f64) -> f64 {
+    capsules(l, radius_scale)
+        .iter()
+        .map(Capsule::lowest_y)
+        .fold(f64::INFINITY, f64::min)
+}
+
+impl SyntheticScene {
+    /// Places the motion `bvh` in front of the camera of `cfg`.
+    pub fn new(bvh: &Bvh, cfg: &RenderConfig) -> Result<Self, Error> {
+        cfg.validate()?;
+        let count = bvh.frame_count();
+        if cfg.start_frame >= count {
+            return Err(Error::InvalidParameter {
+                name: "start_frame",
+                reason: format!(
+                    "{} is past the last of the motion's {count} frames",
+                    cfg.start_frame
+                ),
+            });
+        }
+        let mut first = cfg.start_frame;
+        if first == 0 && count >= 2 {
+            let a = bvh.landmarks(0)?.p[lm::PELVIS];
+            let b = bvh.landmarks(1)?.p[lm::PELVIS];
+            if (a - b).length() > DETACHED_FIRST_FRAME_JUMP {
+                first = 1;
+            }
+        }
+        let prefix = cfg.tpose_hold + cfg.tpose_blend;
+        let limit = cfg.max_frames.unwrap_or(usize::MAX);
+        let motion_count = (count - first)
+            .div_ceil(cfg.frame_step)
+            .min(limit.saturating_sub(prefix));
+        let mut frames = Vec::with_capacity(motion_count + prefix);
+        let mut source = Vec::with_capacity(motion_count + prefix);
+        let girth = f64::from(cfg.body.girth_scale);
+        let start = bvh.landmarks(first)?;
+        let mut floor_y = lowest(&start, girth);
+        for j in 0..motion_count {
+            let i = first + j * cfg.frame_step;
+            let l = if j == 0 { start } else { bvh.landmarks(i)? };
+            floor_y = floor_y.min(lowest(&l, girth));
+            frames.push(l);
+            source.push(Some(i));
+        }
+        let (forward, _, _) = tpose::facing(&start).ok_or_else(|| Error::BvhBones {
+            path: bvh.path().to_path_buf(),
+            reason: format!("the hips of frame {first} are one above the other; cannot tell which way the body faces"),
+        })?;
+        if prefix > 0 {
+            let degenerate = || Error::BvhBones {
+                path: bvh.path().to_path_buf(),
+                reason: format!("frame {first} has a degenerate trunk; cannot build a T-pose"),
+            };
+            let t = tpose::t_pose(&start, 0.0).ok_or_else(degenerate)?;
+            let lift = DVec3::Y * (floor_y - lowest(&t, girth));
+            let t = t.map(|p| p + lift, |d| d);
+            let mut pre = vec![t; cfg.tpose_hold];
+            for j in 0..cfg.tpose_blend {
+                let s = tpose::ease((j + 1) as f64 / (cfg.tpose_blend + 1) as f64);
+                pre.push(tpose::blend(&t, &start, s));
+            }
+            frames.splice(0..0, pre);
+            source.splice(0..0, std::iter::repeat_n(None, prefix));
+            frames.truncate(limit);
+            source.truncate(limit);
+        }
+        let tpose_frames = prefix.min(frames.len());
+        let anchor = DVec3::new(start.p[lm::PELVIS].x, floor_y, start.p[lm::PELVIS].z);
+        let h = f64::from(cfg.body.height_scale);
+        for f in &mut frames {
+            *f = f.map(|p| anchor + (p - anchor) * h, |d| d);
+        }
+        let camera = cfg.camera.pose(anchor, forward);
+        let k = Intrinsics::centered(cfg.width, cfg.height, cfg.focal);
+        let rays = Rays::new(&k);
+        let floor = camera.plane(anchor, DVec3::Y)?;
+        let mut planes = Vec::new();
+        if cfg.floor {
+            planes.push(floor);
+        }
+        if let Some(w) = cfg.wall {
+            // behind the subject as seen from the camera, facing the camera
+            let out = DVec3::new(
+                camera.position.x - anchor.x,
+                0.0,
+                camera.position.z - anchor.z,
+            )
+            .normalize();
+            planes.push(camera.plane(anchor - out * f64::from(w), out)?);
+        }
+        let background = rays.planes(&planes);
+        Ok(SyntheticScene {
+            cfg: *cfg,
+            k,
+            rays,
+            camera,
+            frames,
+            source,
+            tpose_frames,
+            radius_scale: h * girth,
+            floor,
+            background,
+            fps: 1.0 / (bvh.frame_time() * cfg.frame_step as f64),
+        })
+    }
+
+    /// The camera's intrinsics (millimetre depth units).
+    #[must_use]
+    pub fn intrinsics(&self) -> Intrinsics {
+        self.k
+    }
+
+    /// The floor plane in the camera frame, normal up.
+    #[must_use]
+    pub fn floor_plane(&self) -> Plane {
+        self.floor
+    }
+
+    /// The number of output frames.
+    #[must_use]
+    pub fn frame_count(&self) -> usize {
+        self.frames.len()
+    }
+
+    /// The number of leading output frames that are the T-pose and its blend
+    /// into the motion (no BVH frame of their own).
+    #[must_use]
+    pub fn tpose_frames(&self) -> usize {
+        self.tpose_frames
+    }
+
+    /// The BVH frame shown in output frame `i` (`None` for the T-pose prefix
+    /// or past the end).
+    #[must_use]
+    pub fn source_frame(&self, i: usize) -> Option<usize> {
+        self.source.get(i).copied().flatten()
+    }
+
+    /// Output frames per second.
+    #[must_use]
+    pub fn fps(&self) -> f64 {
+        self.fps
+    }
+
+    /// The ground-truth joints of output frame `i`, camera frame, metres.
+    pub fn joints(&self, i: usize) -> Result<JointSet, Error> {
+        Ok(self.camera_landmarks(i)?.joints())
+    }
+
+    fn camera_landmarks(&self, i: usize) -> Result<Landmarks, Error> {
+        let l = self.frames.get(i).ok_or(Error::InvalidParameter {
+            name: "frame",
+            reason: format!("frame {i} is past the last of {} frames", self.frames.len()),
+        })?;
+        Ok(l.map(|p| self.camera.point(p), |d| self.camera.direction(d)))
+    }
+
+    /// The exact depth of output frame `i` (metres, `INFINITY` where the ray
+    /// hits nothing), before noise.
+    pub fn render_exact(&self, i: usize) -> Result<Vec<f32>, Error> {
+        let l = self.camera_landmarks(i)?;
+        let caps: Vec<CapsuleF> = capsules(&l, self.radius_scale)
+            .iter()
+            .map(|c| c.map(|p| p))
+            .collect();
+        let mut z = self.background.clone();
+        self.rays.capsules(&caps, &mut z);
+        Ok(z)
+    }
+
+    /// Renders output frame `i`: depth with noise (seeded by the config's
+    /// seed and `i`, so frames can be rendered in any order) and joints.
+    pub fn render(&self, i: usize) -> Result<RenderedFrame, Error> {
+        let z = self.render_exact(i)?;
+        let depth = self.noisy(&z, frame_seed(self.cfg.seed, i as u64))?;
+        Ok(RenderedFrame {
+            depth,
+            joints: self.joints(i)?,
+        })
+    }
+
+    /// The scene without the person (floor and wall), with noise from its
+    /// own seeded stream.
+    #[must_use]
+    pub fn background(&self) -> DepthImage {
+        let data = self.cfg.noise.apply(
+            &self.background,
+            self.k.width as usize,
+            self.k.depth_scale,
+            &mut Pcg64Mcg::seed_from_u64(frame_seed(self.cfg.seed, u64::MAX)),
+        );
+        DepthImage::new(self.k.width, self.k.height, data)
+            .unwrap_or_else(|_| DepthImage::empty(self.k.width, self.k.height))
+    }
+
+    fn noisy(&self, z: &[f32], seed: u64) -> Result<DepthImage, Error> {
+        let mut rng = Pcg64Mcg::seed_from_u64(seed);
+        let data = self
+            .cfg
+            .noise
+            .apply(z, self.k.width as usize, self.k.depth_scale, &mut rng);
+        DepthImage::new(self.k.width, self.k.height, data)
+    }
+
+    /// Whether all 16 joints of output frame `i` project inside the image in
+    /// front of the camera.
+    pub fn joints_in_view(&self, i: usize) -> Result<bool, Error> {
+        let j = self.joints(i)?;
+        let (w, h) = (f64::from(self.k.width), f64::from(self.k.height));
+        Ok(j.joints.iter().flatten().all(|p| {
+            self.k
+                .project(*p)
+                .is_some_and(|(u, v)| u >= 0.0 && v >= 0.0 && u < w && v < h)
+        }))
+    }
+}
