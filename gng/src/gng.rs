@@ -61,7 +61,7 @@ pub struct Gng<const D: usize> {
 #[derive(Debug, Clone)]
 pub(crate) enum Index<const D: usize> {
     Linear(Soa<D>),
-    Grid(Grid<D>),
+    Grid(Box<Grid<D>>),
 }
 
 /// GNG over 2-D points.
@@ -265,9 +265,11 @@ impl<const D: usize> Gng<D> {
         let pos = &self.graph.pos;
         match (want, &self.index) {
             (None, Index::Grid(_)) => self.index = Index::Linear(Soa::build(pos)),
-            (Some(npc), Index::Linear(_)) => self.index = Index::Grid(Grid::build(pos, npc)),
+            (Some(npc), Index::Linear(_)) => {
+                self.index = Index::Grid(Box::new(Grid::build(pos, npc)))
+            }
             (Some(npc), Index::Grid(g)) if g.stale(n) || g.nodes_per_cell() != npc => {
-                self.index = Index::Grid(Grid::build(pos, npc));
+                self.index = Index::Grid(Box::new(Grid::build(pos, npc)));
             }
             _ => {}
         }
@@ -276,7 +278,7 @@ impl<const D: usize> Gng<D> {
     #[inline]
     pub(crate) fn nearest2(&self, v: &[f32; D]) -> Nearest2 {
         match &self.index {
-            Index::Grid(g) => g.nearest2(v, &self.weights),
+            Index::Grid(g) => g.nearest2(v, &self.weights, &self.graph.pos),
             Index::Linear(s) => s.nearest2(v, &self.weights, self.weighted),
         }
     }
@@ -284,13 +286,16 @@ impl<const D: usize> Gng<D> {
     #[inline(always)]
     fn move_towards(&mut self, i: u32, v: &[f32; D], eps: f32) {
         let p = &mut self.graph.pos[i as usize];
+        let mut step = 0.0f32;
         for j in 0..D {
-            p[j] += eps * (v[j] - p[j]);
+            let d = eps * (v[j] - p[j]);
+            p[j] += d;
+            step = step.max(d.abs());
         }
         let p = *p;
         match &mut self.index {
             Index::Linear(s) => s.moved(i, &p),
-            Index::Grid(g) => g.moved(i, &p),
+            Index::Grid(g) => g.moved(i, &p, step),
         }
     }
 

@@ -198,7 +198,8 @@ impl<const D: usize> ReferenceGng<D> {
     fn move_towards(&mut self, i: usize, v: &[f32; D], eps: f32) {
         let p = &mut self.nodes[i].position;
         for j in 0..D {
-            p[j] += eps * (v[j] - p[j]);
+            let d = eps * (v[j] - p[j]);
+            p[j] += d;
         }
     }
 

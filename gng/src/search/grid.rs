@@ -15,27 +15,30 @@
 //! clamped), so a node may wander off the box; when too many have, the grid
 //! is rebuilt.
 //!
-//! Layout: per cell a count, and the first `K` entries (a position copy
-//! plus the node index) inline in one flat array, so a cell of a 3-D grid
-//! is one 64-byte run; further entries spill into a per-cell vector.
+//! Layout: per cell a count, and the first `K` node indices inline in one
+//! flat array (one 32-byte run per cell); further entries spill into a
+//! per-cell vector. Positions are read from the network's own array.
+//!
+//! Lazy binning: a node is re-binned only once it has drifted (summed
+//! L-infinity steps) more than `DRIFT` cell edges since it was last binned,
+//! and every search bound is widened by that much, so the result stays
+//! exact while the many tiny moves of the winner's neighbours (eq. 6) cost
+//! nothing here.
 //!
 //! The search visits the signal's cell, then its 26 (or 8, or 2)
 //! neighbours, skipping each whose box is farther than the current
 //! second-best, then wider shells while any unvisited cell could still
 //! hold something closer.
 
-use super::{dist_sq, Nearest2};
+use super::{dist_sq, Best2, Nearest2};
 
 const G: usize = 3;
 
-#[derive(Debug, Clone, Copy)]
-struct Entry<const D: usize> {
-    pos: [f32; D],
-    idx: u32,
-}
-
 /// Flag bit of `Grid::home`: the node lies off the grid's box.
 const OUTSIDE: u32 = 1 << 31;
+
+/// How far (in cell edges) a node may drift before it is re-binned.
+const DRIFT: f32 = 0.03;
 
 /// Relative safety margin on every search bound (positions are binned
 /// with rounding).
@@ -106,8 +109,12 @@ pub(crate) struct Grid<const D: usize> {
     /// Flat index offsets of the 26 neighbours (see [`NEIGHBOURS`]).
     nb_off: [isize; 26],
     count: Vec<u32>,
-    inline: Vec<Entry<D>>,
-    spill: Vec<Vec<Entry<D>>>,
+    inline: Vec<u32>,
+    spill: Vec<Vec<u32>>,
+    /// Per node: how far it moved since it was binned.
+    drift: Vec<f32>,
+    /// `DRIFT` times the cell edge.
+    max_drift: f32,
     /// Per node: its cell, with [`OUTSIDE`] set if it lies off the box.
     home: Vec<u32>,
     outside: usize,
@@ -154,6 +161,8 @@ impl<const D: usize> Grid<D> {
             inline: Vec::new(),
             spill: Vec::new(),
             home: Vec::with_capacity(n),
+            drift: Vec::with_capacity(n),
+            max_drift: 0.0,
             outside: 0,
             built_for: n.max(1),
             nodes_per_cell,
@@ -216,13 +225,7 @@ impl<const D: usize> Grid<D> {
         grid.set_cell(grid.cell);
         let total: usize = grid.dims.iter().product();
         grid.count = vec![0; total];
-        grid.inline = vec![
-            Entry {
-                pos: [0.0; D],
-                idx: u32::MAX
-            };
-            total * Self::K
-        ];
+        grid.inline = vec![u32::MAX; total * Self::K];
         grid.spill = vec![Vec::new(); total];
         for (i, p) in pos.iter().enumerate() {
             grid.add(i as u32, p);
@@ -233,6 +236,7 @@ impl<const D: usize> Grid<D> {
     fn set_cell(&mut self, s: f32) {
         self.cell = s;
         self.inv = 1.0 / s;
+        self.max_drift = DRIFT * s;
         self.stride = [1, self.dims[0], self.dims[0] * self.dims[1]];
         self.max = std::array::from_fn(|j| self.dims[j] as i32 - 1);
         for (k, &(x, y, z)) in NEIGHBOURS.iter().enumerate() {
@@ -267,7 +271,7 @@ impl<const D: usize> Grid<D> {
     }
 
     #[inline(always)]
-    fn entry_mut(&mut self, cell: usize, slot: usize) -> &mut Entry<D> {
+    fn entry_mut(&mut self, cell: usize, slot: usize) -> &mut u32 {
         if slot < Self::K {
             &mut self.inline[cell * Self::K + slot]
         } else {
@@ -275,7 +279,7 @@ impl<const D: usize> Grid<D> {
         }
     }
 
-    fn push(&mut self, cell: usize, e: Entry<D>) -> u32 {
+    fn push(&mut self, cell: usize, e: u32) -> u32 {
         let slot = self.count[cell] as usize;
         if slot < Self::K {
             self.inline[cell * Self::K + slot] = e;
@@ -290,9 +294,10 @@ impl<const D: usize> Grid<D> {
     pub fn add(&mut self, i: u32, p: &[f32; D]) {
         debug_assert_eq!(i as usize, self.home.len());
         let (cell, _, out) = self.cell_of(p);
-        self.push(cell, Entry { pos: *p, idx: i });
+        self.push(cell, i);
         self.outside += usize::from(out);
         self.home.push(cell as u32 | if out { OUTSIDE } else { 0 });
+        self.drift.push(0.0);
     }
 
     /// The slot of node `i` in `cell`.
@@ -300,14 +305,14 @@ impl<const D: usize> Grid<D> {
     fn find(&self, cell: usize, i: u32) -> usize {
         let n = self.count[cell] as usize;
         let base = cell * Self::K;
-        for (k, e) in self.inline[base..base + n.min(Self::K)].iter().enumerate() {
-            if e.idx == i {
+        for (k, &e) in self.inline[base..base + n.min(Self::K)].iter().enumerate() {
+            if e == i {
                 return k;
             }
         }
         self.spill[cell]
             .iter()
-            .position(|e| e.idx == i)
+            .position(|&e| e == i)
             .map_or(usize::MAX, |k| k + Self::K)
     }
 
@@ -325,9 +330,18 @@ impl<const D: usize> Grid<D> {
         self.count[cell] -= 1;
     }
 
-    /// Node `i` moved to `p`.
-    #[inline]
-    pub fn moved(&mut self, i: u32, p: &[f32; D]) {
+    /// Node `i` moved to `p`, by at most `step` along any axis.
+    #[inline(always)]
+    pub fn moved(&mut self, i: u32, p: &[f32; D], step: f32) {
+        let d = &mut self.drift[i as usize];
+        *d += step;
+        if *d > self.max_drift {
+            *d = 0.0;
+            self.rebin(i, p);
+        }
+    }
+
+    fn rebin(&mut self, i: u32, p: &[f32; D]) {
         let (cell, _, out) = self.cell_of(p);
         let home = self.home[i as usize];
         let cell0 = (home & !OUTSIDE) as usize;
@@ -339,12 +353,10 @@ impl<const D: usize> Grid<D> {
                 self.outside -= 1;
             }
         }
-        let slot = self.find(cell0, i);
-        if cell0 == cell {
-            self.entry_mut(cell, slot).pos = *p;
-        } else {
+        if cell0 != cell {
+            let slot = self.find(cell0, i);
             self.take(cell0, slot);
-            self.push(cell, Entry { pos: *p, idx: i });
+            self.push(cell, i);
         }
         self.home[i as usize] = cell as u32 | if out { OUTSIDE } else { 0 };
     }
@@ -358,23 +370,31 @@ impl<const D: usize> Grid<D> {
         self.take(cell, slot);
         self.outside -= usize::from(home & OUTSIDE != 0);
         self.home.swap_remove(i as usize);
+        self.drift.swap_remove(i as usize);
         if let Some(last) = renamed {
             let cell = (self.home[i as usize] & !OUTSIDE) as usize;
             let slot = self.find(cell, last);
-            self.entry_mut(cell, slot).idx = i;
+            *self.entry_mut(cell, slot) = i;
         }
     }
 
     #[inline(always)]
-    fn scan_cell(&self, cell: usize, v: &[f32; D], w: &[f32; D], best: &mut Nearest2) {
+    fn scan_cell(
+        &self,
+        cell: usize,
+        v: &[f32; D],
+        w: &[f32; D],
+        pos: &[[f32; D]],
+        best: &mut Best2,
+    ) {
         let n = self.count[cell] as usize;
         let base = cell * Self::K;
-        for e in &self.inline[base..base + n.min(Self::K)] {
-            best.offer_any(dist_sq(v, &e.pos, w), e.idx);
+        for &e in &self.inline[base..base + n.min(Self::K)] {
+            best.offer(dist_sq(v, &pos[e as usize], w), e);
         }
         if n > Self::K {
-            for e in &self.spill[cell] {
-                best.offer_any(dist_sq(v, &e.pos, w), e.idx);
+            for &e in &self.spill[cell] {
+                best.offer(dist_sq(v, &pos[e as usize], w), e);
             }
         }
     }
@@ -397,16 +417,14 @@ impl<const D: usize> Grid<D> {
     }
 
     /// Exact nearest and second-nearest node of `v`.
-    pub fn nearest2(&self, v: &[f32; D], w: &[f32; D]) -> Nearest2 {
-        let mut best = Nearest2::empty();
+    pub fn nearest2(&self, v: &[f32; D], w: &[f32; D], pos: &[[f32; D]]) -> Nearest2 {
+        let mut best = Best2::empty();
         let (flat0, c0, _) = self.cell_of(v);
-        let slack = self.cell * 1e-3;
+        let slack = self.cell * 1e-3 + self.max_drift;
         let mut wg = [1.0f32; G];
         let mut vg = [0.0f32; G];
-        for j in 0..self.g {
-            wg[j] = w[j];
-            vg[j] = v[j];
-        }
+        wg[..self.g].copy_from_slice(&w[..self.g]);
+        vg[..self.g].copy_from_slice(&v[..self.g]);
         // gap to the neighbouring cell below / above, per axis
         let mut lo1 = [f32::INFINITY; G];
         let mut hi1 = [f32::INFINITY; G];
@@ -421,7 +439,7 @@ impl<const D: usize> Grid<D> {
         // Shell 0, then the 2x2x2 block of cells toward the corner of the
         // signal's cell it is nearest to: everything outside the block is
         // at least half a cell away.
-        self.scan_cell(flat0, v, w, &mut best);
+        self.scan_cell(flat0, v, w, pos, &mut best);
         let mut near = [f32::INFINITY; G];
         let mut far = [f32::INFINITY; G];
         let mut outer = [f32::INFINITY; G];
@@ -440,29 +458,31 @@ impl<const D: usize> Grid<D> {
                 }
             }
         }
-        for bits in 1usize..8 {
-            let mut lb = 0.0f32;
-            let mut off = 0isize;
-            for j in 0..G {
-                if bits >> j & 1 == 1 {
-                    lb += near[j];
-                    off += dir[j] * self.stride[j] as isize;
-                }
-            }
-            if lb == f32::INFINITY || lb * MARGIN > best.d2 {
+        let o: [isize; G] = std::array::from_fn(|j| dir[j] * self.stride[j] as isize);
+        let block = [
+            (near[0], o[0]),
+            (near[1], o[1]),
+            (near[0] + near[1], o[0] + o[1]),
+            (near[2], o[2]),
+            (near[0] + near[2], o[0] + o[2]),
+            (near[1] + near[2], o[1] + o[2]),
+            (near[0] + near[1] + near[2], o[0] + o[1] + o[2]),
+        ];
+        for (lb, off) in block {
+            if lb == f32::INFINITY || lb * MARGIN > best.d2() {
                 continue;
             }
             let cell = (flat0 as isize + off) as usize;
             if self.count[cell] != 0 {
-                self.scan_cell(cell, v, w, &mut best);
+                self.scan_cell(cell, v, w, pos, &mut best);
             }
         }
         let mut bound = f32::INFINITY;
         for j in 0..self.g {
             bound = bound.min(far[j]).min(outer[j]);
         }
-        if bound == f32::INFINITY || best.d2 < bound * MARGIN {
-            return best;
+        if bound == f32::INFINITY || best.d2() < bound * MARGIN {
+            return best.finish();
         }
         // the rest of shell 1, faces first, then edges, then corners; a
         // missing neighbour (off the grid) has an infinite gap
@@ -473,12 +493,12 @@ impl<const D: usize> Grid<D> {
                 continue; // in the block
             }
             let lb = gaps[ix[0] as usize] + gaps[ix[1] as usize] + gaps[ix[2] as usize];
-            if lb == f32::INFINITY || lb * MARGIN > best.d2 {
+            if lb == f32::INFINITY || lb * MARGIN > best.d2() {
                 continue;
             }
             let cell = (flat0 as isize + self.nb_off[k]) as usize;
             if self.count[cell] != 0 {
-                self.scan_cell(cell, v, w, &mut best);
+                self.scan_cell(cell, v, w, pos, &mut best);
             }
         }
         // wider shells
@@ -501,11 +521,11 @@ impl<const D: usize> Grid<D> {
                     }
                 }
             }
-            if bound == f32::INFINITY || best.d2 < bound * MARGIN {
-                return best;
+            if bound == f32::INFINITY || best.d2() < bound * MARGIN {
+                return best.finish();
             }
             r += 1;
-            self.shell(r, &c0, &vg, &wg, slack, v, w, &mut best);
+            self.shell(r, &c0, &vg, &wg, slack, v, w, pos, &mut best);
         }
     }
 
@@ -520,7 +540,8 @@ impl<const D: usize> Grid<D> {
         slack: f32,
         v: &[f32; D],
         w: &[f32; D],
-        best: &mut Nearest2,
+        pos: &[[f32; D]],
+        best: &mut Best2,
     ) {
         let ri = r as isize;
         let range = |j: usize| -> (isize, isize) {
@@ -543,7 +564,7 @@ impl<const D: usize> Grid<D> {
                 } else {
                     0.0
                 };
-                if (gz + gy) * MARGIN > best.d2 {
+                if (gz + gy) * MARGIN > best.d2() {
                     continue;
                 }
                 let edge = dz.abs() == ri || dy.abs() == ri;
@@ -552,8 +573,8 @@ impl<const D: usize> Grid<D> {
                 let mut visit = |dx: isize| {
                     let gx = self.gap_sq(0, c0[0], dx, vg[0], wg[0], slack);
                     let cell = row + (c0[0] as isize + dx) as usize;
-                    if (gz + gy + gx) * MARGIN <= best.d2 && self.count[cell] != 0 {
-                        self.scan_cell(cell, v, w, best);
+                    if (gz + gy + gx) * MARGIN <= best.d2() && self.count[cell] != 0 {
+                        self.scan_cell(cell, v, w, pos, best);
                     }
                 };
                 if edge {

@@ -42,18 +42,55 @@ impl Nearest2 {
             self.d2 = d;
         }
     }
+}
 
-    /// Offers a candidate visited in any order: compares `(d, i)` pairs.
+/// The two best `(distance, index)` pairs for candidates visited in any
+/// order, each packed into one `u64` (distance bits high, index low: the
+/// distances are non-negative, so their bits order like the values, and
+/// one integer comparison orders by distance, then index).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Best2 {
+    pub k1: u64,
+    pub k2: u64,
+}
+
+impl Best2 {
+    const NONE: u64 = (0x7f80_0000u64 << 32) | u32::MAX as u64;
+
     #[inline(always)]
-    pub fn offer_any(&mut self, d: f32, i: u32) {
-        if d < self.d1 || (d == self.d1 && i < self.i1) {
-            self.i2 = self.i1;
-            self.d2 = self.d1;
-            self.i1 = i;
-            self.d1 = d;
-        } else if d < self.d2 || (d == self.d2 && i < self.i2) {
-            self.i2 = i;
-            self.d2 = d;
+    pub fn empty() -> Self {
+        Best2 {
+            k1: Self::NONE,
+            k2: Self::NONE,
+        }
+    }
+
+    #[inline(always)]
+    pub fn offer(&mut self, d: f32, i: u32) {
+        let k = (u64::from(d.to_bits()) << 32) | u64::from(i);
+        if k < self.k2 {
+            if k < self.k1 {
+                self.k2 = self.k1;
+                self.k1 = k;
+            } else {
+                self.k2 = k;
+            }
+        }
+    }
+
+    /// The current second-best distance.
+    #[inline(always)]
+    pub fn d2(&self) -> f32 {
+        f32::from_bits((self.k2 >> 32) as u32)
+    }
+
+    #[inline(always)]
+    pub fn finish(self) -> Nearest2 {
+        Nearest2 {
+            i1: self.k1 as u32,
+            d1: f32::from_bits((self.k1 >> 32) as u32),
+            i2: self.k2 as u32,
+            d2: self.d2(),
         }
     }
 }
