@@ -9,6 +9,7 @@ mod camera;
 mod condition;
 mod depth;
 mod error;
+mod foreground;
 mod label;
 mod plane;
 mod sequence;
@@ -24,6 +25,10 @@ pub use condition::{
 pub use depth::DepthImage;
 pub use dh_skeleton::Joint;
 pub use error::Error;
+pub use foreground::{
+    median_filter, median_filter_reference, BackgroundModel, Foreground, ForegroundExtractor,
+    ForegroundParams, RunningBackground,
+};
 pub use label::{Label, ParseLabelError};
 pub use plane::Plane;
 pub use sequence::{
