@@ -32,11 +32,11 @@ pub use foreground::{
 pub use label::{Label, ParseLabelError};
 pub use plane::Plane;
 pub use sequence::{
-    convert_raw_frames, convert_raw_frames_with, frame_file_name, list_raw_frames, read_depth_png,
-    read_intrinsics, read_joints_csv, read_labels_csv, read_meta, read_urfd_labels,
-    urfd_intrinsics, write_depth_png, write_intrinsics, write_joints_csv, write_labels_csv,
-    write_meta, ConvertOptions, ConvertSummary, RawFrame, Sequence, SequenceMeta, SequenceWriter,
-    JOINTS_HEADER, LABELS_HEADER,
+    convert_raw_frames, convert_raw_frames_with, convert_urfd_sequence, frame_file_name,
+    list_raw_frames, read_depth_png, read_intrinsics, read_joints_csv, read_labels_csv, read_meta,
+    read_urfd_labels, urfd_intrinsics, write_depth_png, write_intrinsics, write_joints_csv,
+    write_labels_csv, write_meta, ConvertOptions, ConvertSummary, RawFrame, Sequence, SequenceMeta,
+    SequenceWriter, JOINTS_HEADER, LABELS_HEADER,
 };
 pub use skeleton::{JointSet, Skeleton};
 pub use synth::{

@@ -799,3 +799,36 @@ proptest! {
         fs::remove_dir_all(&dir).unwrap();
     }
 }
+
+#[test]
+fn real_ur_fall_sequence_converts_in_one_call() {
+    let urfd = data_dir().join("urfd");
+    if !urfd.join("fall-01").is_dir() {
+        eprintln!(
+            "NOTICE: {} not found; skipping the UR Fall conversion",
+            urfd.display()
+        );
+        return;
+    }
+    let out = temp_dir("urfd-full");
+    let labels = urfd.join("fall-01-labels.csv");
+    let s = posture::convert_urfd_sequence(&urfd.join("fall-01"), Some(&labels), &out).unwrap();
+    assert_eq!((s.frames, s.first_number), (98, 2));
+    let seq = Sequence::open(&out).unwrap();
+    assert_eq!(seq.frame_count(), 98);
+    assert_eq!(seq.meta().fps, Some(30.0));
+    // serde_json parses floats to within one ulp (no `float_roundtrip`)
+    let (got, want) = (seq.intrinsics(), posture::urfd_intrinsics());
+    assert_eq!(
+        (got.width, got.height, got.fx, got.cx),
+        (want.width, want.height, want.fx, want.cx)
+    );
+    assert!((got.depth_scale / want.depth_scale - 1.0).abs() < 1e-12);
+    // the fall starts at source frame 83, i.e. frame 81 here
+    let l = seq.labels().unwrap();
+    assert_eq!(
+        (l[80], l[81], l[97]),
+        (None, Some(Label::Falling), Some(Label::Falling))
+    );
+    fs::remove_dir_all(&out).unwrap();
+}

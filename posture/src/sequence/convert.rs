@@ -1,20 +1,7 @@
 //! Converting a folder of raw depth frames (as saved by OpenNI, RealSense or
 //! Kinect tools, or as shipped by datasets such as UR Fall) into a sequence
 //! folder, and reading UR Fall's per-frame labels.
-//!
-//! How to run such a folder with `posture track`: convert it once,
-//! ```no_run
-//! # use std::path::Path;
-//! # fn main() -> Result<(), posture::Error> {
-//! use posture::{convert_raw_frames_with, read_urfd_labels, urfd_intrinsics, ConvertOptions};
-//! let labels = read_urfd_labels(Path::new("urfd/fall-01-labels.csv"), Some("fall-01"), None)?;
-//! let opts = ConvertOptions { labels, ..ConvertOptions::default() };
-//! let summary = convert_raw_frames_with(
-//!     Path::new("urfd/fall-01"), &urfd_intrinsics(), Path::new("fall-01-seq"), &opts)?;
-//! // frame 000000 of fall-01-seq is source frame `summary.first_number` (2 for UR Fall)
-//! # Ok(()) }
-//! ```
-//! then `posture track fall-01-seq --out out/`.
+//! See [`convert_raw_frames_with`] for how to run such a folder.
 
 use std::collections::HashMap;
 use std::fs;
@@ -132,6 +119,22 @@ pub fn convert_raw_frames(
 /// frame number, gap and overwrite policy. Every frame is decoded (so a
 /// non-16-bit file or one of the wrong size is an error naming it) and
 /// re-encoded as `depth/NNNNNN.png`, numbered from `000000` in source order.
+///
+/// How to run such a folder with `posture track`: convert it once,
+/// ```no_run
+/// # use std::path::Path;
+/// # fn main() -> Result<(), posture::Error> {
+/// use posture::{convert_raw_frames_with, read_urfd_labels, urfd_intrinsics, ConvertOptions};
+/// let labels = read_urfd_labels(Path::new("urfd/fall-01-labels.csv"), Some("fall-01"), None)?;
+/// let meta = posture::SequenceMeta { fps: Some(30.0), ..Default::default() };
+/// let opts = ConvertOptions { meta, labels, ..ConvertOptions::default() };
+/// let summary = convert_raw_frames_with(
+///     Path::new("urfd/fall-01"), &urfd_intrinsics(), Path::new("fall-01-seq"), &opts)?;
+/// // frame 000000 of fall-01-seq is source frame `summary.first_number` (2 for UR Fall)
+/// # Ok(()) }
+/// ```
+/// then `posture track fall-01-seq --out out/`. [`convert_urfd_sequence`]
+/// does all of this in one call.
 pub fn convert_raw_frames_with(
     src_dir: &Path,
     intrinsics: &Intrinsics,
@@ -213,6 +216,43 @@ pub fn urfd_intrinsics() -> Intrinsics {
         cy: 239.5,
         depth_scale: 6.0 / 65535.0,
     }
+}
+
+/// Converts one UR Fall sequence folder (for example `urfd/fall-01`, frames
+/// `fall-01-cam0-d-NNN.png`) into a sequence folder, replacing one already
+/// there: [`urfd_intrinsics`], 30 fps, and when `labels_csv` is given its
+/// `falling` and `lying` labels (rows of the sequence named like the folder;
+/// "not lying" frames stay unlabelled). UR Fall: Kwolek & Kepski 2014,
+/// "Human fall detection on embedded platform using depth maps and wireless
+/// accelerometer", Computer Methods and Programs in Biomedicine 117(3).
+pub fn convert_urfd_sequence(
+    frames_dir: &Path,
+    labels_csv: Option<&Path>,
+    out_dir: &Path,
+) -> Result<ConvertSummary, Error> {
+    let name = frames_dir
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned());
+    let labels = match labels_csv {
+        Some(csv) => read_urfd_labels(csv, name.as_deref(), None)?,
+        None => Vec::new(),
+    };
+    let meta = SequenceMeta {
+        fps: Some(30.0),
+        floor: None,
+        source: Some(format!(
+            "UR Fall Detection dataset (Kwolek & Kepski 2014), {}: frame 000000 is the \
+             sequence's first file; nominal Kinect v1 intrinsics",
+            frames_dir.display()
+        )),
+    };
+    let opts = ConvertOptions {
+        meta,
+        labels,
+        allow_gaps: false,
+        replace: true,
+    };
+    convert_raw_frames_with(frames_dir, &urfd_intrinsics(), out_dir, &opts)
 }
 
 /// Reads UR Fall's per-frame label file (no header; columns `sequence,

@@ -16,14 +16,7 @@
 //! number (for example UR Fall's `fall-01-cam0-d-002.png`) into one. PNGs are
 //! decoded and encoded with the `png` crate; JSON with `serde_json`.
 //!
-//! Decisions where the format leaves room:
-//! - in `depth/`, a PNG not named `NNNNNN.png` is an error (a misnamed frame
-//!   would otherwise be skipped silently); hidden files and non-PNG files are
-//!   ignored;
-//! - a CSV row for a frame number at or past the frame count is an error, as is
-//!   a duplicate (frame, joint) or (frame) row;
-//! - a writer refuses a folder that already holds a sequence unless asked to
-//!   replace it ([`SequenceWriter::replace`]).
+//! The format's open points are decided as documented on [`Sequence`].
 //!
 //! ```
 //! use posture::{DepthImage, Intrinsics, Sequence, SequenceMeta, SequenceWriter};
@@ -50,8 +43,8 @@ mod reader;
 mod writer;
 
 pub use convert::{
-    convert_raw_frames, convert_raw_frames_with, list_raw_frames, read_urfd_labels,
-    urfd_intrinsics, ConvertOptions, ConvertSummary, RawFrame,
+    convert_raw_frames, convert_raw_frames_with, convert_urfd_sequence, list_raw_frames,
+    read_urfd_labels, urfd_intrinsics, ConvertOptions, ConvertSummary, RawFrame,
 };
 pub use csv::{
     read_joints_csv, read_labels_csv, write_joints_csv, write_labels_csv, JOINTS_HEADER,

@@ -95,6 +95,16 @@ pub(crate) fn count_frames(depth_dir: &Path) -> Result<usize, Error> {
 /// (16-bit, the intrinsics' size), `joints.csv`, `labels.csv` (every frame
 /// number below the frame count, no duplicates) and `sequence.json`.
 /// Frames are read on demand with [`Sequence::read_frame`].
+///
+/// Decisions where the format leaves room:
+/// - in `depth/`, a PNG not named `NNNNNN.png` is an [`Error::Format`] naming
+///   it (a misnamed frame would otherwise be skipped silently); hidden files,
+///   sub-folders and non-PNG files are ignored;
+/// - a CSV row for a frame number at or past the frame count is an
+///   [`Error::Csv`] naming the line, as is a duplicate (frame, joint) row of
+///   `joints.csv` or a duplicate frame of `labels.csv`;
+/// - `sequence.json` fields may be missing or `null`; unknown fields are
+///   ignored; `fps` must be positive and `floor` have a non-zero normal.
 #[derive(Debug, Clone)]
 pub struct Sequence {
     dir: PathBuf,
