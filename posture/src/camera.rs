@@ -45,11 +45,17 @@ impl Intrinsics {
     /// Checks that the size is non-zero and every value finite, focal lengths
     /// and depth scale positive.
     pub fn validate(&self) -> Result<(), Error> {
-        let bad = |what: &str| Error::InvalidIntrinsics { reason: what.to_owned() };
+        let bad = |what: &str| Error::InvalidIntrinsics {
+            reason: what.to_owned(),
+        };
         if self.width == 0 || self.height == 0 {
             return Err(bad("width and height must be positive"));
         }
-        for (name, v) in [("fx", self.fx), ("fy", self.fy), ("depth_scale", self.depth_scale)] {
+        for (name, v) in [
+            ("fx", self.fx),
+            ("fy", self.fy),
+            ("depth_scale", self.depth_scale),
+        ] {
             if !v.is_finite() || v <= 0.0 {
                 return Err(bad(&format!("{name} must be finite and positive, got {v}")));
             }

@@ -22,13 +22,21 @@ impl DepthImage {
                 got: data.len(),
             });
         }
-        Ok(DepthImage { width, height, data })
+        Ok(DepthImage {
+            width,
+            height,
+            data,
+        })
     }
 
     /// An image of zeros (no readings).
     #[must_use]
     pub fn empty(width: u32, height: u32) -> Self {
-        DepthImage { width, height, data: vec![0; width as usize * height as usize] }
+        DepthImage {
+            width,
+            height,
+            data: vec![0; width as usize * height as usize],
+        }
     }
 
     /// Width in pixels.

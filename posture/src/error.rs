@@ -167,6 +167,9 @@ pub enum Error {
 impl Error {
     /// An [`Error::Io`] for a path.
     pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
-        Error::Io { path: path.into(), source }
+        Error::Io {
+            path: path.into(),
+            source,
+        }
     }
 }

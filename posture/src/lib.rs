@@ -5,16 +5,22 @@
 //! model (crate [`dh_skeleton`]) is fitted to the graph by particle swarm
 //! optimisation (crate [`pso`]).
 
+pub mod body;
 mod camera;
-mod condition;
+pub mod condition;
 mod depth;
 mod error;
-mod foreground;
+pub mod eval;
+pub mod fitness;
+pub mod foreground;
 mod label;
+pub mod pipeline;
 mod plane;
+pub mod run;
 mod sequence;
 mod skeleton;
 pub mod synth;
+pub mod tracker;
 
 pub use camera::Intrinsics;
 pub use condition::{
@@ -30,6 +36,7 @@ pub use foreground::{
     ForegroundParams, RunningBackground,
 };
 pub use label::{Label, ParseLabelError};
+pub use pipeline::{FrameOutput, Pipeline, PipelineParams, StageTimings};
 pub use plane::Plane;
 pub use sequence::{
     convert_raw_frames, convert_raw_frames_with, convert_urfd_sequence, frame_file_name,
@@ -44,3 +51,4 @@ pub use synth::{
     RenderedFrame, SyntheticScene, DETACHED_FIRST_FRAME_JUMP, EXAMPLE_BVH,
     HEAD_CENTRE_ABOVE_HEAD_BONE,
 };
+pub use tracker::{TrackStatus, Tracker, TrackerParams};

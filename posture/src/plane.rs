@@ -17,7 +17,9 @@ impl Plane {
     /// (as in `sequence.json`); the normal is normalised.
     pub fn from_coefficients(c: [f64; 4]) -> Result<Self, Error> {
         if c.iter().any(|v| !v.is_finite()) {
-            return Err(Error::NonFinite { what: "plane coefficients".into() });
+            return Err(Error::NonFinite {
+                what: "plane coefficients".into(),
+            });
         }
         let n = Vec3::new(c[0] as f32, c[1] as f32, c[2] as f32);
         let len = n.length();
@@ -27,7 +29,10 @@ impl Plane {
                 reason: "the plane normal (a, b, c) is zero".into(),
             });
         }
-        Ok(Plane { normal: n / len, d: c[3] as f32 / len })
+        Ok(Plane {
+            normal: n / len,
+            d: c[3] as f32 / len,
+        })
     }
 
     /// The plane through `point` with normal `normal` (normalised here).
@@ -39,7 +44,10 @@ impl Plane {
                 reason: "zero normal or non-finite point".into(),
             });
         }
-        Ok(Plane { normal: n, d: -n.dot(point) })
+        Ok(Plane {
+            normal: n,
+            d: -n.dot(point),
+        })
     }
 
     /// The unit normal (up, for a floor).

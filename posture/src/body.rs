@@ -1,0 +1,464 @@
+//! The fitted body: the DH human model, its links as cylinders, and the
+//! parameter vectors the swarm searches over.
+//!
+//! A pose is the 20 joint angles of [`HumanModel`] plus a root pose of 6
+//! numbers: a translation in the camera frame and three rotations (yaw about
+//! the scene's up direction, then pitch and roll about the body's own axes)
+//! applied after a fixed *base orientation* that maps the body frame (x
+//! forward, y left, z up) to "upright, facing the camera" in the camera frame.
+//! Working relative to that base keeps the search bounds small and makes the
+//! tracker indifferent to camera tilt: the base comes from the floor normal.
+
+use dh_skeleton::{HumanModel, Joint};
+use glam::{Affine3A, Mat3, Vec3, Vec3A};
+
+/// Number of angles of the human model.
+pub const N_ANGLES: usize = HumanModel::N_ANGLES;
+/// Number of link lengths of the human model.
+pub const N_LENGTHS: usize = HumanModel::N_LENGTHS;
+/// Number of root parameters (3 translations, 3 rotations).
+pub const N_ROOT: usize = 6;
+/// Length of a pose vector: angles then root.
+pub const POSE_DIM: usize = N_ANGLES + N_ROOT;
+
+/// Which part of the body a link belongs to (for its radius).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LinkKind {
+    /// Neck to top of head.
+    Head,
+    /// Shoulder girdle (centre to one shoulder).
+    ShoulderGirdle,
+    /// The spine, `center_hip` to `center_shoulder`.
+    Spine,
+    /// A side of the trunk (a "rib" line, ERRATA item 11).
+    Flank,
+    /// Pelvis (centre to one hip).
+    Pelvis,
+    /// Shoulder to elbow.
+    UpperArm,
+    /// Elbow to hand.
+    Forearm,
+    /// Hip to knee.
+    Thigh,
+    /// Knee to foot.
+    Shank,
+    /// Wrist to fingertips (beyond the model's `hand` joint).
+    Hand,
+    /// Ankle to toes (beyond the model's `foot` joint).
+    Foot,
+}
+
+impl LinkKind {
+    /// Half-thickness of this body part as a fraction of body height: the
+    /// distance from the bone's axis to the skin a depth camera sees. Values
+    /// from adult anthropometry (segment circumferences / 2 pi, trunk depth
+    /// / 2; e.g. NASA-STD-3000 and Winter's tables), rounded.
+    #[must_use]
+    pub fn radius_ratio(self) -> f32 {
+        match self {
+            LinkKind::Head => 0.052, // ~0.09 m at 1.7 m
+            LinkKind::ShoulderGirdle => 0.035,
+            LinkKind::Spine => 0.060, // trunk half-depth ~0.10 m
+            LinkKind::Flank => 0.045,
+            LinkKind::Pelvis => 0.045,
+            LinkKind::UpperArm => 0.026, // ~0.045 m
+            LinkKind::Forearm => 0.021,  // ~0.035 m
+            LinkKind::Thigh => 0.040,    // ~0.07 m
+            LinkKind::Shank => 0.029,    // ~0.05 m
+            LinkKind::Hand => 0.016,     // ~0.027 m
+            LinkKind::Foot => 0.022,     // ~0.037 m
+        }
+    }
+}
+
+/// A link of the fitted body: a segment between two model points, a cylinder
+/// for the fitness.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Link {
+    /// Index of the start point in the model's point list.
+    pub from: usize,
+    /// Index of the end point.
+    pub to: usize,
+    /// Body part.
+    pub kind: LinkKind,
+}
+
+/// The human model prepared for fitting: which FK frames are points, the
+/// links between them and the base orientation.
+#[derive(Debug, Clone)]
+pub struct BodyModel {
+    model: HumanModel,
+    /// FK frame index of each fitted point: the 16 joints then the rib points.
+    point_frames: Vec<usize>,
+    links: Vec<Link>,
+    base: Mat3,
+    /// Index of the first extremity point (hand tips, toes) in the points.
+    first_extra: usize,
+}
+
+/// Index of the first rib point in [`BodyModel::points`] output.
+pub const FIRST_RIB_POINT: usize = 16;
+
+/// Hand length (wrist to fingertips) as a share of the forearm: Winter's
+/// 0.108 H over 0.146 H.
+pub const HAND_PER_FOREARM: f32 = 0.74;
+/// Ankle-to-toe reach, forward, as a share of the shank: about 0.11 H over
+/// 0.246 H (Winter's foot length 0.152 H less the heel behind the ankle).
+pub const FOOT_PER_SHANK: f32 = 0.45;
+
+impl BodyModel {
+    /// The paper's human model with base orientation "upright, facing the
+    /// camera" for a scene whose up direction (camera frame) is `up`.
+    #[must_use]
+    pub fn new(up: Vec3) -> Self {
+        let model = HumanModel::new();
+        let mut point_frames: Vec<usize> =
+            Joint::ALL.iter().map(|&j| model.joint_frame(j)).collect();
+        let ribs: Vec<usize> = model.rib_frames().to_vec();
+        point_frames.extend_from_slice(&ribs);
+        let j = |joint: Joint| joint.index();
+        let mut links = vec![
+            Link {
+                from: j(Joint::CenterShoulder),
+                to: j(Joint::Head),
+                kind: LinkKind::Head,
+            },
+            Link {
+                from: j(Joint::CenterShoulder),
+                to: j(Joint::LeftShoulder),
+                kind: LinkKind::ShoulderGirdle,
+            },
+            Link {
+                from: j(Joint::CenterShoulder),
+                to: j(Joint::RightShoulder),
+                kind: LinkKind::ShoulderGirdle,
+            },
+            Link {
+                from: j(Joint::CenterHip),
+                to: j(Joint::CenterShoulder),
+                kind: LinkKind::Spine,
+            },
+            Link {
+                from: j(Joint::CenterHip),
+                to: j(Joint::LeftHip),
+                kind: LinkKind::Pelvis,
+            },
+            Link {
+                from: j(Joint::CenterHip),
+                to: j(Joint::RightHip),
+                kind: LinkKind::Pelvis,
+            },
+            Link {
+                from: j(Joint::LeftShoulder),
+                to: j(Joint::LeftElbow),
+                kind: LinkKind::UpperArm,
+            },
+            Link {
+                from: j(Joint::LeftElbow),
+                to: j(Joint::LeftHand),
+                kind: LinkKind::Forearm,
+            },
+            Link {
+                from: j(Joint::RightShoulder),
+                to: j(Joint::RightElbow),
+                kind: LinkKind::UpperArm,
+            },
+            Link {
+                from: j(Joint::RightElbow),
+                to: j(Joint::RightHand),
+                kind: LinkKind::Forearm,
+            },
+            Link {
+                from: j(Joint::LeftHip),
+                to: j(Joint::LeftKnee),
+                kind: LinkKind::Thigh,
+            },
+            Link {
+                from: j(Joint::LeftKnee),
+                to: j(Joint::LeftFoot),
+                kind: LinkKind::Shank,
+            },
+            Link {
+                from: j(Joint::RightHip),
+                to: j(Joint::RightKnee),
+                kind: LinkKind::Thigh,
+            },
+            Link {
+                from: j(Joint::RightKnee),
+                to: j(Joint::RightFoot),
+                kind: LinkKind::Shank,
+            },
+        ];
+        // Flanks: hip side to shoulder side through the rib points when the
+        // model has them, otherwise straight.
+        let left_side = [j(Joint::LeftHip), j(Joint::LeftShoulder)];
+        let right_side = [j(Joint::RightHip), j(Joint::RightShoulder)];
+        if ribs.is_empty() {
+            for [a, b] in [left_side, right_side] {
+                links.push(Link {
+                    from: a,
+                    to: b,
+                    kind: LinkKind::Flank,
+                });
+            }
+        } else {
+            // Rib points alternate sides or not: attach each rib point to the
+            // nearer side in the zero pose and chain the flank through them.
+            let zero = Self::zero_pose_points(&model, &point_frames);
+            let mut left: Vec<usize> = Vec::new();
+            let mut right: Vec<usize> = Vec::new();
+            for r in 0..ribs.len() {
+                let idx = FIRST_RIB_POINT + r;
+                if zero[idx].y >= 0.0 {
+                    left.push(idx);
+                } else {
+                    right.push(idx);
+                }
+            }
+            for (side, mut ribs_side) in [(left_side, left), (right_side, right)] {
+                ribs_side.sort_by(|&a, &b| zero[a].z.total_cmp(&zero[b].z));
+                let mut chain = vec![side[0]];
+                chain.extend(ribs_side);
+                chain.push(side[1]);
+                for w in chain.windows(2) {
+                    links.push(Link {
+                        from: w[0],
+                        to: w[1],
+                        kind: LinkKind::Flank,
+                    });
+                }
+            }
+        }
+        // Extremities beyond the model's end joints: real bodies have hands
+        // and feet, and their points would otherwise stretch the forearm and
+        // shank.
+        let first_extra = point_frames.len();
+        let extremities = [
+            (j(Joint::LeftHand), LinkKind::Hand),
+            (j(Joint::RightHand), LinkKind::Hand),
+            (j(Joint::LeftFoot), LinkKind::Foot),
+            (j(Joint::RightFoot), LinkKind::Foot),
+        ];
+        for (k, (from, kind)) in extremities.into_iter().enumerate() {
+            links.push(Link {
+                from,
+                to: first_extra + k,
+                kind,
+            });
+        }
+        BodyModel {
+            model,
+            point_frames,
+            links,
+            base: base_orientation(up),
+            first_extra,
+        }
+    }
+
+    fn zero_pose_points(model: &HumanModel, frames: &[usize]) -> Vec<Vec3> {
+        let tree = model.tree();
+        let mut out = vec![Vec3A::ZERO; tree.frame_count()];
+        let l = HumanModel::default_lengths().map(|v| v as f32);
+        let q = [0.0f32; N_ANGLES];
+        // The table is fixed and tested; a failure here would be a bug in it.
+        if tree.fk_fast(&q, &l, &Affine3A::IDENTITY, &mut out).is_err() {
+            return vec![Vec3::ZERO; frames.len()];
+        }
+        frames.iter().map(|&f| Vec3::from(out[f])).collect()
+    }
+
+    /// The underlying DH model.
+    #[must_use]
+    pub fn human(&self) -> &HumanModel {
+        &self.model
+    }
+
+    /// The links (cylinders) of the fitness.
+    #[must_use]
+    pub fn links(&self) -> &[Link] {
+        &self.links
+    }
+
+    /// Number of fitted points: the 16 joints, the rib points, then the
+    /// left and right fingertips and toes.
+    #[must_use]
+    pub fn point_count(&self) -> usize {
+        self.point_frames.len() + 4
+    }
+
+    /// Index (in the fitted points) of an extremity: 0 left fingertips,
+    /// 1 right fingertips, 2 left toes, 3 right toes.
+    #[must_use]
+    pub fn extremity_point(&self, k: usize) -> usize {
+        self.first_extra + k.min(3)
+    }
+
+    /// The links that move when only the given limb's angles change
+    /// (0 left arm, 1 right arm, 2 left leg, 3 right leg): those ending at
+    /// the limb's middle joint, end joint or extremity.
+    #[must_use]
+    pub fn limb_links(&self, limb: usize) -> Vec<usize> {
+        let ends: [usize; 3] = match limb {
+            0 => [
+                Joint::LeftElbow.index(),
+                Joint::LeftHand.index(),
+                self.extremity_point(0),
+            ],
+            1 => [
+                Joint::RightElbow.index(),
+                Joint::RightHand.index(),
+                self.extremity_point(1),
+            ],
+            2 => [
+                Joint::LeftKnee.index(),
+                Joint::LeftFoot.index(),
+                self.extremity_point(2),
+            ],
+            _ => [
+                Joint::RightKnee.index(),
+                Joint::RightFoot.index(),
+                self.extremity_point(3),
+            ],
+        };
+        self.links
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| ends.contains(&l.to))
+            .map(|(k, _)| k)
+            .collect()
+    }
+
+    /// The base orientation (body frame to camera frame, before the root's
+    /// own rotations).
+    #[must_use]
+    pub fn base(&self) -> Mat3 {
+        self.base
+    }
+
+    /// The root transform of a root parameter vector
+    /// `[tx, ty, tz, yaw, pitch, roll]`:
+    /// `T(t) * base * Rz(yaw) * Ry(pitch) * Rx(roll)`.
+    #[must_use]
+    pub fn root_transform(&self, root: &[f32; N_ROOT]) -> Affine3A {
+        let rot = self.base
+            * Mat3::from_rotation_z(root[3])
+            * Mat3::from_rotation_y(root[4])
+            * Mat3::from_rotation_x(root[5]);
+        Affine3A::from_mat3_translation(rot, Vec3::new(root[0], root[1], root[2]))
+    }
+
+    /// Forward kinematics of a pose: writes the fitted points (16 joints then
+    /// rib points) into `points`, using `scratch` (one entry per FK frame).
+    pub fn points(
+        &self,
+        q: &[f32; N_ANGLES],
+        lengths: &[f32; N_LENGTHS],
+        root: &[f32; N_ROOT],
+        scratch: &mut Vec<Vec3A>,
+        points: &mut [Vec3],
+    ) {
+        let tree = self.model.tree();
+        scratch.resize(tree.frame_count(), Vec3A::ZERO);
+        let tf = self.root_transform(root);
+        // Lengths of the right size: fk_fast cannot fail here.
+        if tree.fk_fast(q, lengths, &tf, scratch).is_err() {
+            points.iter_mut().for_each(|p| *p = Vec3::splat(f32::NAN));
+            return;
+        }
+        for (p, &f) in points.iter_mut().zip(&self.point_frames) {
+            *p = Vec3::from(scratch[f]);
+        }
+        let e = self.first_extra;
+        let forward = tf.matrix3 * glam::Vec3A::X;
+        let forward = Vec3::from(forward);
+        let jp = |jt: Joint| points[jt.index()];
+        let hand = |wrist: Joint, elbow: Joint| {
+            let w = jp(wrist);
+            w + (w - jp(elbow)) * HAND_PER_FOREARM
+        };
+        let toe = |ankle: Joint, knee: Joint| {
+            let a = jp(ankle);
+            let shank = a - jp(knee);
+            let s = shank.normalize_or(Vec3::NEG_Z);
+            let f = (forward - s * forward.dot(s)).normalize_or(forward);
+            a + f * (shank.length() * FOOT_PER_SHANK) + s * (shank.length() * 0.12)
+        };
+        let extra = [
+            hand(Joint::LeftHand, Joint::LeftElbow),
+            hand(Joint::RightHand, Joint::RightElbow),
+            toe(Joint::LeftFoot, Joint::LeftKnee),
+            toe(Joint::RightFoot, Joint::RightKnee),
+        ];
+        points[e..e + 4].copy_from_slice(&extra);
+    }
+
+    /// The 16 output joints of a pose.
+    #[must_use]
+    pub fn joints(
+        &self,
+        q: &[f32; N_ANGLES],
+        lengths: &[f32; N_LENGTHS],
+        root: &[f32; N_ROOT],
+    ) -> [Vec3; 16] {
+        let mut scratch = Vec::new();
+        let mut pts = vec![Vec3::ZERO; self.point_count()];
+        self.points(q, lengths, root, &mut scratch, &mut pts);
+        let mut out = [Vec3::ZERO; 16];
+        out.copy_from_slice(&pts[..16]);
+        out
+    }
+}
+
+/// The rotation taking the body frame (x forward, y left, z up) to a person
+/// upright in a scene with up direction `up` (camera frame), facing the
+/// camera. With the usual camera (y down) and `up = (0, -1, 0)` the body's
+/// forward is the camera's -z and its left the image's +x.
+#[must_use]
+pub fn base_orientation(up: Vec3) -> Mat3 {
+    let z = up.normalize_or(Vec3::NEG_Y);
+    // Forward: towards the camera (-z of the camera), made horizontal.
+    let toward_camera = Vec3::NEG_Z;
+    let mut x = toward_camera - z * toward_camera.dot(z);
+    if x.length_squared() < 1e-6 {
+        // Camera looking straight down or up: pick any horizontal direction.
+        x = Vec3::X - z * z.x;
+    }
+    let x = x.normalize();
+    let y = z.cross(x);
+    Mat3::from_cols(x, y, z)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn base_orientation_faces_the_camera() {
+        let b = base_orientation(Vec3::NEG_Y);
+        // body forward -> camera -z, body left -> image right (+x), up -> -y
+        assert!((b * Vec3::X - Vec3::NEG_Z).length() < 1e-6);
+        assert!((b * Vec3::Y - Vec3::X).length() < 1e-6);
+        assert!((b * Vec3::Z - Vec3::NEG_Y).length() < 1e-6);
+        // a tilted camera keeps the body upright along the given up
+        let up = Vec3::new(0.0, -1.0, 0.3).normalize();
+        let b = base_orientation(up);
+        assert!((b * Vec3::Z - up).length() < 1e-6);
+        assert!((b.determinant() - 1.0).abs() < 1e-5);
+    }
+
+    #[test]
+    fn zero_pose_stands_upright_in_front_of_the_camera() {
+        let body = BodyModel::new(Vec3::NEG_Y);
+        let l = HumanModel::default_lengths().map(|v| v as f32);
+        let j = body.joints(&[0.0; N_ANGLES], &l, &[0.0, 0.0, 3.0, 0.0, 0.0, 0.0]);
+        let hip = j[Joint::CenterHip.index()];
+        let head = j[Joint::Head.index()];
+        let lh = j[Joint::LeftHand.index()];
+        let rh = j[Joint::RightHand.index()];
+        assert!((hip - Vec3::new(0.0, 0.0, 3.0)).length() < 1e-5);
+        assert!(head.y < hip.y - 0.5, "head above hip (y down): {head:?}");
+        assert!(lh.x > rh.x, "the left hand is on the image's right");
+        assert!(j[Joint::LeftFoot.index()].y > hip.y + 0.6);
+        assert!(body.links().len() >= 16);
+    }
+}

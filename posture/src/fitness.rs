@@ -1,0 +1,804 @@
+//! The fitness of a skeleton against one frame's evidence (the paper's
+//! eqs. 22–25, read as ERRATA items 14–16 say).
+//!
+//! The *data term* is the paper's: every GNG node `g` is scored against the
+//! nearest link of the skeleton, each link a cylinder, and the weighted scores
+//! are summed (eq. 22). Three forms of the per-node score `d(g)` (eq. 23):
+//!
+//! - [`FitnessForm::Literal`]: eq. 23 as printed, `exp(-|g - j|^2 / 2 sigma^2)`
+//!   with `j` the nearest *joint*, `tau` when that joint is farther than `K`.
+//!   It is a similarity that is then minimised, so it rewards skeletons that
+//!   keep away from the nodes; kept only to show that (ERRATA 14).
+//! - [`FitnessForm::Axis`]: ERRATA 14's reading, `r` the distance from `g` to
+//!   the nearest link's axis segment, `d = 1 - exp(-r^2 / 2 sigma^2)` inside
+//!   the cylinder of radius `K`, `tau` outside.
+//! - [`FitnessForm::Surface`] (default): as `Axis`, but with `r` replaced by
+//!   `|r - rho|`, `rho` the link's body radius. A depth camera sees the skin,
+//!   not the bone; the `Axis` form pulls every bone onto the visible surface,
+//!   a bias of the body's half-thickness (about 10 cm at the trunk). The
+//!   cylinder is then `rho + K` wide.
+//!
+//! The *coverage term* (ERRATA 16) penalises links where there is no body:
+//! points sampled along each link are projected into the image; a sample that
+//! falls outside the person's silhouette costs its distance to the silhouette
+//! (from a distance transform of the mask), and a sample that floats in front
+//! of the observed surface costs that gap. Without it a limb may be parked
+//! anywhere the data term does not look.
+//!
+//! Node weights (eqs. 24–25, ERRATA 15): uniform, the literal degree, or its
+//! inverse ([`NodeWeighting`]).
+
+use glam::Vec3;
+
+use crate::body::{BodyModel, Link};
+use crate::{Error, Intrinsics};
+
+/// Which form of eq. 23 scores a node.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FitnessForm {
+    /// Eq. 23 as printed (nearest joint, similarity): for comparison only.
+    Literal,
+    /// ERRATA 14: distance to the nearest link axis.
+    Axis,
+    /// Distance to the nearest link's surface, `|r - rho|` (default).
+    Surface,
+}
+
+/// How GNG nodes are weighted in eq. 22.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NodeWeighting {
+    /// Every node weighs 1.
+    Uniform,
+    /// Eqs. 24–25 as printed: a node weighs its number of edges.
+    Degree,
+    /// The text's intent (ERRATA 15): nodes with fewer edges (silhouette,
+    /// limbs) weigh more, `1 / degree`.
+    InverseDegree,
+}
+
+/// Constants of the fitness; every length in metres.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FitnessParams {
+    /// Form of the per-node score.
+    pub form: FitnessForm,
+    /// Node weighting.
+    pub weighting: NodeWeighting,
+    /// `sigma` of eq. 23: the scale of the Gaussian, about the sensor noise
+    /// plus GNG quantisation (default 0.04 m).
+    pub sigma: f32,
+    /// `K` of eq. 23: how far beyond the surface (or the axis, for
+    /// [`FitnessForm::Axis`] and [`FitnessForm::Literal`]) a node still
+    /// counts as on the link (default 0.12 m).
+    pub cutoff: f32,
+    /// `tau` of eq. 23: the score of a node outside every cylinder. Larger
+    /// than any in-cylinder score (which is below 1); default 1.5.
+    pub tau: f32,
+    /// Weight of the coverage term relative to the mean node score
+    /// (ERRATA 16); 0 disables it. Default 1.0.
+    pub coverage_weight: f32,
+    /// Scale of the coverage penalty: a sample this far (metres) from the
+    /// silhouette or in front of the surface costs 1 (default 0.05 m).
+    pub coverage_scale: f32,
+    /// Samples per link for the coverage term (default 3).
+    pub samples_per_link: usize,
+}
+
+impl Default for FitnessParams {
+    fn default() -> Self {
+        FitnessParams {
+            form: FitnessForm::Surface,
+            weighting: NodeWeighting::Uniform,
+            sigma: 0.04,
+            cutoff: 0.12,
+            tau: 1.5,
+            coverage_weight: 1.0,
+            coverage_scale: 0.05,
+            samples_per_link: 3,
+        }
+    }
+}
+
+impl FitnessParams {
+    /// The paper's fitness as printed (eq. 23 literal, degree weights, no
+    /// coverage term).
+    #[must_use]
+    pub fn paper_literal() -> Self {
+        FitnessParams {
+            form: FitnessForm::Literal,
+            weighting: NodeWeighting::Degree,
+            coverage_weight: 0.0,
+            ..FitnessParams::default()
+        }
+    }
+
+    /// Checks every constant.
+    pub fn validate(&self) -> Result<(), Error> {
+        let pos = |name: &'static str, v: f32| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(Error::InvalidParameter {
+                    name,
+                    reason: format!("must be finite and > 0, got {v}"),
+                })
+            }
+        };
+        pos("sigma", self.sigma)?;
+        pos("cutoff", self.cutoff)?;
+        pos("tau", self.tau)?;
+        pos("coverage_scale", self.coverage_scale)?;
+        if !self.coverage_weight.is_finite() || self.coverage_weight < 0.0 {
+            return Err(Error::InvalidParameter {
+                name: "coverage_weight",
+                reason: format!("must be finite and >= 0, got {}", self.coverage_weight),
+            });
+        }
+        if self.samples_per_link == 0 || self.samples_per_link > 16 {
+            return Err(Error::InvalidParameter {
+                name: "samples_per_link",
+                reason: format!("must be 1..=16, got {}", self.samples_per_link),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The silhouette of the person at reduced resolution: a distance transform
+/// of the mask and the observed depth inside it.
+#[derive(Debug, Clone, Default)]
+pub struct Silhouette {
+    width: usize,
+    height: usize,
+    /// Down-sampling factor from the full image.
+    step: usize,
+    intrinsics: Option<Intrinsics>,
+    /// Distance to the nearest mask cell, in cells (0 inside).
+    dist: Vec<f32>,
+    /// Nearest observed depth of the person in the cell (metres, 0 = none).
+    depth: Vec<f32>,
+}
+
+impl Silhouette {
+    /// Builds the silhouette from the person's pixels and their camera-frame
+    /// points (as the foreground stage returns them), at `1 / step` of the
+    /// image resolution.
+    pub fn new(
+        intrinsics: &Intrinsics,
+        pixels: &[(u32, u32)],
+        points: &[Vec3],
+        step: usize,
+    ) -> Result<Self, Error> {
+        if pixels.len() != points.len() {
+            return Err(Error::InvalidParameter {
+                name: "pixels",
+                reason: format!("{} pixels for {} points", pixels.len(), points.len()),
+            });
+        }
+        let step = step.max(1);
+        let width = (intrinsics.width as usize).div_ceil(step);
+        let height = (intrinsics.height as usize).div_ceil(step);
+        let mut depth = vec![0.0f32; width * height];
+        for (&(u, v), p) in pixels.iter().zip(points) {
+            let (cu, cv) = (u as usize / step, v as usize / step);
+            if cu < width && cv < height && p.z.is_finite() && p.z > 0.0 {
+                let d = &mut depth[cv * width + cu];
+                if *d == 0.0 || p.z < *d {
+                    *d = p.z;
+                }
+            }
+        }
+        let dist = chamfer_distance(&depth, width, height);
+        Ok(Silhouette {
+            width,
+            height,
+            step,
+            intrinsics: Some(*intrinsics),
+            dist,
+            depth,
+        })
+    }
+
+    /// Coverage penalty of one point of the model with body radius `rho`, in
+    /// metres: its distance outside the silhouette plus how far it floats in
+    /// front of the observed surface. 0 when there is no silhouette.
+    #[inline]
+    fn penalty(&self, p: Vec3, rho: f32) -> f32 {
+        let Some(k) = self.intrinsics.as_ref() else {
+            return 0.0;
+        };
+        if p.z <= 0.05 {
+            return 1.0;
+        }
+        let u = (k.fx as f32 * p.x / p.z + k.cx as f32) / self.step as f32;
+        let v = (k.fy as f32 * p.y / p.z + k.cy as f32) / self.step as f32;
+        let metres_per_cell = p.z * self.step as f32 / k.fx as f32;
+        if !(u >= 0.0 && v >= 0.0 && (u as usize) < self.width && (v as usize) < self.height) {
+            // Outside the image: as far as the nearest border plus the rest.
+            let du = (-u).max(u - self.width as f32).max(0.0);
+            let dv = (-v).max(v - self.height as f32).max(0.0);
+            let cu = (u.max(0.0) as usize).min(self.width - 1);
+            let cv = (v.max(0.0) as usize).min(self.height - 1);
+            return (self.dist[cv * self.width + cu] + du + dv) * metres_per_cell;
+        }
+        let idx = v as usize * self.width + u as usize;
+        let d = self.dist[idx];
+        if d > 0.0 {
+            return d * metres_per_cell;
+        }
+        // Inside: the bone lies rho behind the skin; in front of that is free space.
+        let gap = self.depth[idx] + rho - p.z;
+        gap.max(0.0) * 0.5
+    }
+}
+
+/// Two-pass 3-4 chamfer distance (Borgefors 1986) to the non-zero cells of
+/// `occupied`, in cells.
+fn chamfer_distance(occupied: &[f32], w: usize, h: usize) -> Vec<f32> {
+    const BIG: f32 = 1.0e6;
+    let mut d: Vec<f32> = occupied
+        .iter()
+        .map(|&z| if z > 0.0 { 0.0 } else { BIG })
+        .collect();
+    if w == 0 || h == 0 {
+        return d;
+    }
+    let (a, b) = (1.0f32, 1.4f32);
+    for y in 0..h {
+        for x in 0..w {
+            let i = y * w + x;
+            let mut v = d[i];
+            if x > 0 {
+                v = v.min(d[i - 1] + a);
+            }
+            if y > 0 {
+                v = v.min(d[i - w] + a);
+                if x > 0 {
+                    v = v.min(d[i - w - 1] + b);
+                }
+                if x + 1 < w {
+                    v = v.min(d[i - w + 1] + b);
+                }
+            }
+            d[i] = v;
+        }
+    }
+    for y in (0..h).rev() {
+        for x in (0..w).rev() {
+            let i = y * w + x;
+            let mut v = d[i];
+            if x + 1 < w {
+                v = v.min(d[i + 1] + a);
+            }
+            if y + 1 < h {
+                v = v.min(d[i + w] + a);
+                if x + 1 < w {
+                    v = v.min(d[i + w + 1] + b);
+                }
+                if x > 0 {
+                    v = v.min(d[i + w - 1] + b);
+                }
+            }
+            d[i] = v;
+        }
+    }
+    // No mask at all: no coverage information.
+    if d.iter().all(|&v| v >= BIG) {
+        d.iter_mut().for_each(|v| *v = 0.0);
+    }
+    d
+}
+
+/// One frame's evidence: the GNG nodes with their weights, and the
+/// silhouette.
+#[derive(Debug, Clone, Default)]
+pub struct Evidence {
+    xs: Vec<f32>,
+    ys: Vec<f32>,
+    zs: Vec<f32>,
+    weights: Vec<f32>,
+    weight_sum: f32,
+    silhouette: Silhouette,
+}
+
+impl Evidence {
+    /// Evidence from node positions and degrees (the GNG graph) and an
+    /// optional silhouette.
+    pub fn new(
+        nodes: &[Vec3],
+        degrees: &[usize],
+        weighting: NodeWeighting,
+        silhouette: Option<Silhouette>,
+    ) -> Result<Self, Error> {
+        if nodes.len() != degrees.len() {
+            return Err(Error::InvalidParameter {
+                name: "degrees",
+                reason: format!("{} degrees for {} nodes", degrees.len(), nodes.len()),
+            });
+        }
+        if nodes.iter().any(|p| !p.is_finite()) {
+            return Err(Error::NonFinite {
+                what: "GNG node position".into(),
+            });
+        }
+        let weights: Vec<f32> = degrees
+            .iter()
+            .map(|&k| match weighting {
+                NodeWeighting::Uniform => 1.0,
+                NodeWeighting::Degree => k as f32,
+                NodeWeighting::InverseDegree => 1.0 / k.max(1) as f32,
+            })
+            .collect();
+        let weight_sum = weights.iter().sum::<f32>().max(1e-6);
+        Ok(Evidence {
+            xs: nodes.iter().map(|p| p.x).collect(),
+            ys: nodes.iter().map(|p| p.y).collect(),
+            zs: nodes.iter().map(|p| p.z).collect(),
+            weights,
+            weight_sum,
+            silhouette: silhouette.unwrap_or_default(),
+        })
+    }
+
+    /// Number of nodes.
+    #[must_use]
+    pub fn node_count(&self) -> usize {
+        self.xs.len()
+    }
+
+    /// Node `i`'s position.
+    #[must_use]
+    pub fn node(&self, i: usize) -> Vec3 {
+        Vec3::new(self.xs[i], self.ys[i], self.zs[i])
+    }
+
+    /// The centroid of the nodes (ERRATA 17: it seeds the root position).
+    #[must_use]
+    pub fn centroid(&self) -> Option<Vec3> {
+        let n = self.xs.len();
+        (n > 0).then(|| {
+            let s = |v: &[f32]| v.iter().sum::<f32>() / n as f32;
+            Vec3::new(s(&self.xs), s(&self.ys), s(&self.zs))
+        })
+    }
+}
+
+/// Reusable buffers of one evaluator (one per thread).
+#[derive(Debug, Clone, Default)]
+pub struct Scratch {
+    best: Vec<f32>,
+    segments: Vec<Segment>,
+}
+
+/// exp(-x) for x >= 0 by (1 - x/256)^256: vectorisable, absolute error below
+/// 1.1e-3, exact at 0 and monotone.
+#[inline]
+fn exp_neg(x: f32) -> f32 {
+    let mut y = (1.0 - x.min(200.0) * (1.0 / 256.0)).max(0.0);
+    for _ in 0..8 {
+        y *= y;
+    }
+    y
+}
+
+/// Segments of the links of a pose, with radii, precomputed for the node loop.
+#[derive(Debug, Clone, Copy)]
+struct Segment {
+    a: Vec3,
+    ab: Vec3,
+    inv_len2: f32,
+    rho: f32,
+    reach2: f32,
+}
+
+/// Scores a pose (its fitted points, see [`BodyModel::points`]) against the
+/// evidence. `body_height` scales the link radii. Lower is better.
+#[must_use]
+pub fn cost(
+    params: &FitnessParams,
+    body: &BodyModel,
+    body_height: f32,
+    points: &[Vec3],
+    ev: &Evidence,
+    scratch: &mut Scratch,
+) -> f32 {
+    let data = match params.form {
+        FitnessForm::Literal => literal_term(params, points, ev),
+        FitnessForm::Axis | FitnessForm::Surface => {
+            data_term(params, body.links(), body_height, points, ev, scratch)
+        }
+    };
+    if params.coverage_weight == 0.0 {
+        return data;
+    }
+    data + params.coverage_weight * coverage_term(params, body.links(), body_height, points, ev)
+}
+
+fn fill_segments(
+    params: &FitnessParams,
+    links: &[Link],
+    body_height: f32,
+    points: &[Vec3],
+    out: &mut Vec<Segment>,
+) {
+    out.clear();
+    out.extend(links.iter().map(|l| {
+        let a = points[l.from];
+        let ab = points[l.to] - a;
+        let rho = match params.form {
+            FitnessForm::Surface => l.kind.radius_ratio() * body_height,
+            _ => 0.0,
+        };
+        let reach = rho + params.cutoff;
+        Segment {
+            a,
+            ab,
+            inv_len2: 1.0 / ab.length_squared().max(1e-12),
+            rho,
+            reach2: reach * reach,
+        }
+    }));
+}
+
+/// A node outside every cylinder.
+const OUTSIDE: f32 = 1.0e9;
+
+/// Min-merges into `best` each node's distance to the nearest cylinder
+/// surface (or axis) among `links`, `OUTSIDE` where no cylinder holds it.
+fn nearest_cylinder(segs: &[Segment], ev: &Evidence, best: &mut [f32]) {
+    let n = best.len();
+    let (xs, ys, zs) = (&ev.xs[..n], &ev.ys[..n], &ev.zs[..n]);
+    for s in segs {
+        for i in 0..n {
+            let px = xs[i] - s.a.x;
+            let py = ys[i] - s.a.y;
+            let pz = zs[i] - s.a.z;
+            let t = ((px * s.ab.x + py * s.ab.y + pz * s.ab.z) * s.inv_len2).clamp(0.0, 1.0);
+            let dx = px - t * s.ab.x;
+            let dy = py - t * s.ab.y;
+            let dz = pz - t * s.ab.z;
+            let r2 = dx * dx + dy * dy + dz * dz;
+            let e = (r2.sqrt() - s.rho).abs();
+            let e = if r2 <= s.reach2 { e } else { OUTSIDE };
+            best[i] = best[i].min(e);
+        }
+    }
+}
+
+/// Eq. 22 over per-node distances, divided by the total weight (so the
+/// value does not depend on the node count).
+fn score_nodes(params: &FitnessParams, best: &[f32], ev: &Evidence) -> f32 {
+    let inv_two_sigma2 = 1.0 / (2.0 * params.sigma * params.sigma);
+    let mut sum = 0.0f32;
+    for (e, w) in best.iter().zip(&ev.weights) {
+        let d = if *e < OUTSIDE {
+            1.0 - exp_neg(e * e * inv_two_sigma2)
+        } else {
+            params.tau
+        };
+        sum += w * d;
+    }
+    sum / ev.weight_sum
+}
+
+/// The mean weighted node score of a pose (eqs. 22–23).
+fn data_term(
+    params: &FitnessParams,
+    links: &[Link],
+    body_height: f32,
+    points: &[Vec3],
+    ev: &Evidence,
+    scratch: &mut Scratch,
+) -> f32 {
+    let n = ev.node_count();
+    if n == 0 {
+        return 0.0;
+    }
+    fill_segments(params, links, body_height, points, &mut scratch.segments);
+    scratch.best.clear();
+    scratch.best.resize(n, OUTSIDE);
+    nearest_cylinder(&scratch.segments, ev, &mut scratch.best);
+    score_nodes(params, &scratch.best, ev)
+}
+
+/// The part of a pose's cost that a search over a few links leaves fixed:
+/// the per-node distances to the other links and their coverage penalty.
+/// With it, [`cost_partial`] evaluates only the moving links (a limb's
+/// search then costs a fraction of a full evaluation).
+#[derive(Debug, Clone, Default)]
+pub struct PartialBase {
+    moving: Vec<Link>,
+    best: Vec<f32>,
+    coverage_sum: f32,
+    coverage_count: usize,
+}
+
+impl PartialBase {
+    /// The fixed part of `points`' cost when only the links listed in
+    /// `moving` (indices into [`BodyModel::links`]) change.
+    #[must_use]
+    pub fn new(
+        params: &FitnessParams,
+        body: &BodyModel,
+        body_height: f32,
+        points: &[Vec3],
+        ev: &Evidence,
+        moving: &[usize],
+    ) -> Self {
+        let fixed: Vec<Link> = body
+            .links()
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| !moving.contains(k))
+            .map(|(_, l)| *l)
+            .collect();
+        let moving: Vec<Link> = moving
+            .iter()
+            .filter_map(|&k| body.links().get(k).copied())
+            .collect();
+        let mut segs = Vec::new();
+        fill_segments(params, &fixed, body_height, points, &mut segs);
+        let mut best = vec![OUTSIDE; ev.node_count()];
+        nearest_cylinder(&segs, ev, &mut best);
+        let (coverage_sum, coverage_count) = coverage_sums(params, &fixed, body_height, points, ev);
+        PartialBase {
+            moving,
+            best,
+            coverage_sum,
+            coverage_count,
+        }
+    }
+}
+
+/// The cost of a pose that differs from the [`PartialBase`]'s only in its
+/// moving links; equal to [`cost`] (within rounding) for the
+/// [`FitnessForm::Axis`] and [`FitnessForm::Surface`] forms.
+#[must_use]
+pub fn cost_partial(
+    params: &FitnessParams,
+    body_height: f32,
+    points: &[Vec3],
+    ev: &Evidence,
+    scratch: &mut Scratch,
+    base: &PartialBase,
+) -> f32 {
+    let data = if ev.node_count() == 0 {
+        0.0
+    } else {
+        fill_segments(
+            params,
+            &base.moving,
+            body_height,
+            points,
+            &mut scratch.segments,
+        );
+        scratch.best.clear();
+        scratch.best.extend_from_slice(&base.best);
+        nearest_cylinder(&scratch.segments, ev, &mut scratch.best);
+        score_nodes(params, &scratch.best, ev)
+    };
+    if params.coverage_weight == 0.0 {
+        return data;
+    }
+    let (sum, count) = coverage_sums(params, &base.moving, body_height, points, ev);
+    let total = base.coverage_count + count;
+    let coverage = if total == 0 {
+        0.0
+    } else {
+        (base.coverage_sum + sum) / total as f32
+    };
+    data + params.coverage_weight * coverage
+}
+
+/// Eq. 23 as printed: nearest joint, similarity.
+fn literal_term(params: &FitnessParams, points: &[Vec3], ev: &Evidence) -> f32 {
+    let inv_two_sigma2 = 1.0 / (2.0 * params.sigma * params.sigma);
+    let k2 = params.cutoff * params.cutoff;
+    let mut sum = 0.0f32;
+    for i in 0..ev.node_count() {
+        let g = ev.node(i);
+        let r2 = points[..16]
+            .iter()
+            .map(|j| (g - *j).length_squared())
+            .fold(f32::INFINITY, f32::min);
+        let d = if r2 <= k2 {
+            exp_neg(r2 * inv_two_sigma2)
+        } else {
+            params.tau
+        };
+        sum += ev.weights[i] * d;
+    }
+    sum / ev.weight_sum
+}
+
+/// The mean coverage penalty over samples along every link (ERRATA 16).
+fn coverage_term(
+    params: &FitnessParams,
+    links: &[Link],
+    body_height: f32,
+    points: &[Vec3],
+    ev: &Evidence,
+) -> f32 {
+    let (sum, count) = coverage_sums(params, links, body_height, points, ev);
+    if count == 0 {
+        0.0
+    } else {
+        sum / count as f32
+    }
+}
+
+/// Sum and count of the coverage penalties of samples along `links`.
+fn coverage_sums(
+    params: &FitnessParams,
+    links: &[Link],
+    body_height: f32,
+    points: &[Vec3],
+    ev: &Evidence,
+) -> (f32, usize) {
+    let s = params.samples_per_link;
+    let mut sum = 0.0f32;
+    for l in links {
+        let a = points[l.from];
+        let b = points[l.to];
+        let rho = l.kind.radius_ratio() * body_height;
+        for k in 0..s {
+            let t = (k as f32 + 0.5) / s as f32;
+            let pen = ev.silhouette.penalty(a + (b - a) * t, rho) / params.coverage_scale;
+            sum += pen.min(4.0);
+        }
+    }
+    (sum, links.len() * s)
+}
+
+/// Per-link support of a pose: the share of nodes whose nearest link it is
+/// and their mean score (lower is better).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinkSupport {
+    /// Number of nodes whose nearest cylinder is the link.
+    pub nodes: Vec<usize>,
+    /// Mean coverage penalty of the link's samples (metres).
+    pub coverage: Vec<f32>,
+}
+
+/// Computes [`LinkSupport`] for a pose (used for per-joint confidence).
+#[must_use]
+pub fn link_support(
+    params: &FitnessParams,
+    body: &BodyModel,
+    body_height: f32,
+    points: &[Vec3],
+    ev: &Evidence,
+) -> LinkSupport {
+    let surface = FitnessParams {
+        form: FitnessForm::Surface,
+        ..*params
+    };
+    let mut segs = Vec::new();
+    fill_segments(&surface, body.links(), body_height, points, &mut segs);
+    let mut nodes = vec![0usize; body.links().len()];
+    for i in 0..ev.node_count() {
+        let g = ev.node(i);
+        let mut best = (OUTSIDE, usize::MAX);
+        for (k, seg) in segs.iter().enumerate() {
+            let p = g - seg.a;
+            let t = (p.dot(seg.ab) * seg.inv_len2).clamp(0.0, 1.0);
+            let r2 = (p - seg.ab * t).length_squared();
+            let e = if r2 <= seg.reach2 {
+                (r2.sqrt() - seg.rho).abs()
+            } else {
+                OUTSIDE
+            };
+            if e < best.0 {
+                best = (e, k);
+            }
+        }
+        if let Some(c) = nodes.get_mut(best.1) {
+            *c += 1;
+        }
+    }
+    let coverage = body
+        .links()
+        .iter()
+        .map(|l| {
+            let rho = l.kind.radius_ratio() * body_height;
+            let (a, b) = (points[l.from], points[l.to]);
+            (0..3)
+                .map(|k| {
+                    ev.silhouette
+                        .penalty(a + (b - a) * ((k as f32 + 0.5) / 3.0), rho)
+                })
+                .sum::<f32>()
+                / 3.0
+        })
+        .collect();
+    LinkSupport { nodes, coverage }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fast_exp_is_close() {
+        for i in 0..200 {
+            let x = i as f32 * 0.05;
+            assert!((exp_neg(x) - (-x).exp()).abs() < 1.2e-3, "x = {x}");
+        }
+        assert_eq!(exp_neg(0.0), 1.0);
+        assert!(exp_neg(1000.0) >= 0.0);
+    }
+
+    fn one_link_evidence(nodes: &[Vec3]) -> Evidence {
+        Evidence::new(nodes, &vec![2; nodes.len()], NodeWeighting::Uniform, None).unwrap()
+    }
+
+    fn one_link_cost(form: FitnessForm, node: Vec3) -> f32 {
+        use crate::body::LinkKind;
+        let params = FitnessParams {
+            form,
+            coverage_weight: 0.0,
+            ..FitnessParams::default()
+        };
+        let links = [Link {
+            from: 0,
+            to: 1,
+            kind: LinkKind::UpperArm,
+        }];
+        // body height chosen so that the upper arm's radius is 0.05 m
+        let height = 0.05 / LinkKind::UpperArm.radius_ratio();
+        let points = [Vec3::ZERO, Vec3::X];
+        let mut scratch = Scratch::default();
+        data_term(
+            &params,
+            &links,
+            height,
+            &points,
+            &one_link_evidence(&[node]),
+            &mut scratch,
+        )
+    }
+
+    #[test]
+    fn node_inside_and_outside_a_cylinder_match_hand_values() {
+        // sigma 0.04, K 0.12, tau 1.5; node 0.08 m from the axis of a link of radius 0.05
+        let inside = Vec3::new(0.5, 0.08, 0.0);
+        let surface = 1.0 - (-(0.03f32 * 0.03) / (2.0 * 0.04 * 0.04)).exp(); // 0.2452
+        let axis = 1.0 - (-(0.08f32 * 0.08) / (2.0 * 0.04 * 0.04)).exp(); // 0.8647
+        assert!((one_link_cost(FitnessForm::Surface, inside) - surface).abs() < 2e-3);
+        assert!((one_link_cost(FitnessForm::Axis, inside) - axis).abs() < 2e-3);
+        // beyond the end of the segment the distance is to the end point
+        let beyond = Vec3::new(1.1, 0.0, 0.0);
+        let e = 0.1f32 - 0.05;
+        assert!(
+            (one_link_cost(FitnessForm::Surface, beyond) - (1.0 - (-(e * e) / 0.0032).exp())).abs()
+                < 2e-3
+        );
+        // outside the cylinder (0.5 m > 0.05 + 0.12): tau
+        let far = Vec3::new(0.5, 0.5, 0.0);
+        assert_eq!(one_link_cost(FitnessForm::Surface, far), 1.5);
+        assert_eq!(one_link_cost(FitnessForm::Axis, far), 1.5);
+    }
+
+    #[test]
+    fn weights_follow_the_degree() {
+        let nodes = [Vec3::ZERO, Vec3::X];
+        let deg = Evidence::new(&nodes, &[1, 3], NodeWeighting::Degree, None).unwrap();
+        let inv = Evidence::new(&nodes, &[1, 4], NodeWeighting::InverseDegree, None).unwrap();
+        assert_eq!(deg.weights, vec![1.0, 3.0]);
+        assert_eq!(inv.weights, vec![1.0, 0.25]);
+        assert!(Evidence::new(&nodes, &[1], NodeWeighting::Degree, None).is_err());
+        assert!(Evidence::new(&[Vec3::NAN], &[1], NodeWeighting::Degree, None).is_err());
+    }
+
+    #[test]
+    fn chamfer_distance_counts_cells() {
+        let mut occ = vec![0.0; 25];
+        occ[12] = 1.0; // centre of 5x5
+        let d = chamfer_distance(&occ, 5, 5);
+        assert_eq!(d[12], 0.0);
+        assert_eq!(d[13], 1.0);
+        assert!((d[18] - 1.4).abs() < 1e-6);
+        assert!((d[14] - 2.0).abs() < 1e-6);
+        let none = chamfer_distance(&[0.0; 4], 2, 2);
+        assert!(none.iter().all(|&v| v == 0.0));
+    }
+}

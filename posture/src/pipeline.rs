@@ -1,0 +1,362 @@
+//! The whole system of the paper's Fig. 1: foreground extraction, a GNG-U2
+//! graph kept across frames, and the skeleton fitted by PSO.
+
+use std::time::Instant;
+
+use dh_skeleton::Joint;
+use glam::Vec3;
+use gng::{Gng3, GngParams, Stop};
+use rand::SeedableRng;
+use rand_pcg::Pcg64Mcg;
+
+use crate::condition::{estimate_floor, FloorParams};
+use crate::fitness::{link_support, Evidence, Silhouette};
+use crate::foreground::{BackgroundModel, Foreground, ForegroundExtractor, ForegroundParams};
+use crate::tracker::{Fit, TrackStatus, Tracker, TrackerParams};
+use crate::{DepthImage, Error, Intrinsics, Plane, Sequence, Skeleton};
+
+/// Settings of the whole pipeline. `Default` is the measured configuration
+/// documented in `benches/BENCHMARKS.md`.
+#[derive(Debug, Clone)]
+pub struct PipelineParams {
+    /// Foreground extraction.
+    pub foreground: ForegroundParams,
+    /// The GNG-U2 network (Toda et al. 2016's values, with a node cap and a
+    /// shorter insertion period so that the first frame grows quickly).
+    pub gng: GngParams,
+    /// Signals per frame once the network has grown (Toda et al. run about
+    /// 2,000 per sensor frame).
+    pub signals_per_frame: usize,
+    /// Signals of the first frame with a person (the network grows from two
+    /// nodes).
+    pub initial_signals: usize,
+    /// The skeleton tracker.
+    pub tracker: TrackerParams,
+    /// Down-sampling of the silhouette used by the coverage term.
+    pub silhouette_step: usize,
+    /// Seed of the GNG's random numbers.
+    pub seed: u64,
+}
+
+impl Default for PipelineParams {
+    fn default() -> Self {
+        let mut gng = GngParams::toda_2016();
+        gng.max_nodes = 160;
+        gng.lambda = 100;
+        PipelineParams {
+            foreground: ForegroundParams::default(),
+            gng,
+            signals_per_frame: 2000,
+            initial_signals: 20_000,
+            tracker: TrackerParams::default(),
+            silhouette_step: 2,
+            seed: 7,
+        }
+    }
+}
+
+/// Wall-clock time of each stage of one frame, milliseconds.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StageTimings {
+    /// Foreground extraction and back-projection.
+    pub foreground_ms: f64,
+    /// GNG update.
+    pub gng_ms: f64,
+    /// Evidence (weights, silhouette) and the PSO fit.
+    pub fit_ms: f64,
+    /// The whole frame.
+    pub total_ms: f64,
+}
+
+/// The result of one frame.
+#[derive(Debug, Clone)]
+pub struct FrameOutput {
+    /// What the tracker did.
+    pub status: TrackStatus,
+    /// The skeleton (camera frame, metres), when a person was fitted (also
+    /// when the fit is [`TrackStatus::Lost`]: then it is the best guess).
+    pub skeleton: Option<Skeleton>,
+    /// The fitness of the skeleton (lower is better).
+    pub fitness: f32,
+    /// Per-joint confidence in `[0, 1]`, indexed by [`Joint::index`].
+    pub confidence: [f32; 16],
+    /// Foreground points of the person.
+    pub foreground_points: usize,
+    /// GNG nodes.
+    pub nodes: usize,
+    /// Fitness evaluations spent.
+    pub evaluations: usize,
+    /// Timing of each stage.
+    pub timings: StageTimings,
+}
+
+/// Depth frames in, skeletons out.
+#[derive(Debug, Clone)]
+pub struct Pipeline {
+    params: PipelineParams,
+    intrinsics: Intrinsics,
+    foreground: ForegroundExtractor,
+    floor: Option<Plane>,
+    gng: Gng3,
+    grown: bool,
+    tracker: Tracker,
+    rng: Pcg64Mcg,
+    last_fg: Option<Foreground>,
+    cloud: Vec<[f32; 3]>,
+}
+
+impl Pipeline {
+    /// A pipeline for a camera with `intrinsics`, a background model and,
+    /// when known, the floor plane.
+    pub fn new(
+        params: PipelineParams,
+        intrinsics: Intrinsics,
+        background: BackgroundModel,
+        floor: Option<Plane>,
+    ) -> Result<Self, Error> {
+        intrinsics.validate()?;
+        if params.signals_per_frame == 0 {
+            return Err(Error::InvalidParameter {
+                name: "signals_per_frame",
+                reason: "must be at least 1".into(),
+            });
+        }
+        let foreground = ForegroundExtractor::new(params.foreground, intrinsics, background)?;
+        let gng = Gng3::new(params.gng.clone())?;
+        let up = floor.map_or(Vec3::NEG_Y, |f| f.normal());
+        let tracker = Tracker::new(params.tracker.clone(), up)?;
+        let rng = Pcg64Mcg::seed_from_u64(params.seed);
+        Ok(Pipeline {
+            params,
+            intrinsics,
+            foreground,
+            floor,
+            gng,
+            grown: false,
+            tracker,
+            rng,
+            last_fg: None,
+            cloud: Vec::new(),
+        })
+    }
+
+    /// A pipeline for a sequence folder: its background (`background.png`,
+    /// else a model learned from its frames) and its floor (`sequence.json`,
+    /// else estimated from the background or the first frame).
+    pub fn for_sequence(seq: &Sequence, params: PipelineParams) -> Result<Self, Error> {
+        let foreground = ForegroundExtractor::from_sequence(seq, params.foreground)?;
+        let floor = match seq.meta().floor {
+            Some(c) => Some(Plane::from_coefficients(c)?),
+            None => estimate_sequence_floor(seq)?,
+        };
+        let intrinsics = *seq.intrinsics();
+        let mut p = Pipeline::new(params, intrinsics, BackgroundModel::None, floor)?;
+        p.foreground = foreground;
+        Ok(p)
+    }
+
+    /// The floor plane in use, if any.
+    #[must_use]
+    pub fn floor(&self) -> Option<Plane> {
+        self.floor
+    }
+
+    /// The GNG network.
+    #[must_use]
+    pub fn gng(&self) -> &Gng3 {
+        &self.gng
+    }
+
+    /// The tracker.
+    #[must_use]
+    pub fn tracker(&self) -> &Tracker {
+        &self.tracker
+    }
+
+    /// The camera.
+    #[must_use]
+    pub fn intrinsics(&self) -> &Intrinsics {
+        &self.intrinsics
+    }
+
+    /// The last frame's foreground.
+    #[must_use]
+    pub fn last_foreground(&self) -> Option<&Foreground> {
+        self.last_fg.as_ref()
+    }
+
+    /// Processes one depth frame.
+    pub fn process(&mut self, depth: &DepthImage) -> Result<FrameOutput, Error> {
+        let t0 = Instant::now();
+        let fg = self.foreground.extract(depth, self.floor.as_ref())?;
+        let t1 = Instant::now();
+        let silhouette = Silhouette::new(
+            &self.intrinsics,
+            &fg.pixels,
+            &fg.points,
+            self.params.silhouette_step,
+        )?;
+        let mut out = self.fit_points(&fg.points, Some(silhouette))?;
+        out.timings.foreground_ms = (t1 - t0).as_secs_f64() * 1e3;
+        out.timings.total_ms = t0.elapsed().as_secs_f64() * 1e3;
+        self.last_fg = Some(fg);
+        Ok(out)
+    }
+
+    /// Processes a plain point cloud of the person (camera frame, metres),
+    /// without a silhouette (so without the coverage term's image part).
+    pub fn process_cloud(&mut self, points: &[Vec3]) -> Result<FrameOutput, Error> {
+        let t0 = Instant::now();
+        let mut out = self.fit_points(points, None)?;
+        out.timings.total_ms = t0.elapsed().as_secs_f64() * 1e3;
+        Ok(out)
+    }
+
+    fn fit_points(
+        &mut self,
+        points: &[Vec3],
+        silhouette: Option<Silhouette>,
+    ) -> Result<FrameOutput, Error> {
+        if points.iter().any(|p| !p.is_finite()) {
+            return Err(Error::NonFinite {
+                what: "foreground point".into(),
+            });
+        }
+        let t0 = Instant::now();
+        self.cloud.clear();
+        self.cloud.extend(points.iter().map(|p| p.to_array()));
+        let min_points = self.params.tracker.min_nodes.max(2);
+        if self.cloud.len() >= min_points {
+            let signals = if self.grown {
+                self.params.signals_per_frame
+            } else {
+                self.params.initial_signals
+            };
+            self.gng
+                .train(&self.cloud, Stop::Signals(signals), &mut self.rng)?;
+            self.grown = true;
+        }
+        let t1 = Instant::now();
+        let (nodes, degrees): (Vec<Vec3>, Vec<usize>) = if self.cloud.len() >= min_points {
+            self.gng
+                .nodes()
+                .map(|n| (Vec3::from_array(n.position()), n.degree()))
+                .unzip()
+        } else {
+            (Vec::new(), Vec::new())
+        };
+        let ev = Evidence::new(
+            &nodes,
+            &degrees,
+            self.params.tracker.fitness.weighting,
+            silhouette,
+        )?;
+        let hint = self.height_hint(points);
+        let fit = self.tracker.step(&ev, hint)?;
+        let confidence = self.confidence(&fit, &ev);
+        let t2 = Instant::now();
+        let skeleton = (fit.status != TrackStatus::NoPerson).then(|| {
+            let mut joints = [Vec3::ZERO; 16];
+            joints.copy_from_slice(&fit.points[..16]);
+            Skeleton { joints }
+        });
+        Ok(FrameOutput {
+            status: fit.status,
+            skeleton,
+            fitness: fit.cost,
+            confidence,
+            foreground_points: points.len(),
+            nodes: nodes.len(),
+            evaluations: fit.evaluations,
+            timings: StageTimings {
+                foreground_ms: 0.0,
+                gng_ms: (t1 - t0).as_secs_f64() * 1e3,
+                fit_ms: (t2 - t1).as_secs_f64() * 1e3,
+                total_ms: 0.0,
+            },
+        })
+    }
+
+    /// The person's height from the cloud: the highest point above the floor,
+    /// or the extent along the up direction without a floor.
+    fn height_hint(&self, points: &[Vec3]) -> Option<f32> {
+        if points.len() < 50 {
+            return None;
+        }
+        let h = match self.floor {
+            Some(f) => points.iter().map(|&p| f.height(p)).fold(f32::MIN, f32::max),
+            None => {
+                let (lo, hi) = points.iter().fold((f32::MAX, f32::MIN), |(lo, hi), p| {
+                    (lo.min(-p.y), hi.max(-p.y))
+                });
+                hi - lo
+            }
+        };
+        (h.is_finite() && h > 0.5).then_some(h)
+    }
+
+    fn confidence(&self, fit: &Fit, ev: &Evidence) -> [f32; 16] {
+        let mut conf = [0.0f32; 16];
+        if fit.status == TrackStatus::NoPerson || ev.node_count() == 0 {
+            return conf;
+        }
+        let body = self.tracker.body();
+        let support = link_support(
+            &self.params.tracker.fitness,
+            body,
+            self.tracker.height(),
+            &fit.points,
+            ev,
+        );
+        let expected = (ev.node_count() as f32 / body.links().len() as f32 * 0.25).max(1.0);
+        for (k, l) in body.links().iter().enumerate() {
+            let s =
+                (support.nodes[k] as f32 / expected).min(1.0) * (-support.coverage[k] / 0.05).exp();
+            for idx in [l.from, l.to] {
+                if idx < 16 {
+                    conf[idx] = conf[idx].max(s);
+                }
+            }
+        }
+        let overall = if fit.status.is_tracked() { 1.0 } else { 0.5 };
+        conf.iter_mut().for_each(|c| *c *= overall);
+        conf
+    }
+}
+
+/// Estimates the floor of a sequence from its background, else from its
+/// first frame; `None` when no floor is visible.
+fn estimate_sequence_floor(seq: &Sequence) -> Result<Option<Plane>, Error> {
+    let k = seq.intrinsics();
+    let img = match seq.background() {
+        Some(b) => b.clone(),
+        None if seq.frame_count() > 0 => seq.read_frame(0)?,
+        None => return Ok(None),
+    };
+    let points = depth_points(k, &img, 2);
+    let mut rng = Pcg64Mcg::seed_from_u64(0xf100);
+    Ok(estimate_floor(&points, &FloorParams::default(), &mut rng)
+        .ok()
+        .map(|e| e.plane))
+}
+
+/// Back-projects every `step`-th pixel of a depth image.
+#[must_use]
+pub fn depth_points(k: &Intrinsics, img: &DepthImage, step: u32) -> Vec<Vec3> {
+    let mut pts = Vec::new();
+    let step = step.max(1);
+    for v in (0..img.height()).step_by(step as usize) {
+        for u in (0..img.width()).step_by(step as usize) {
+            if let Some(d) = img.get(u, v).filter(|&d| d > 0) {
+                pts.push(k.back_project(f64::from(u), f64::from(v), f64::from(d) * k.depth_scale));
+            }
+        }
+    }
+    pts
+}
+
+/// The joints a frame reports, by name order (for writers).
+#[must_use]
+pub fn joint_rows(s: &Skeleton) -> Vec<(Joint, Vec3)> {
+    Joint::ALL.iter().map(|&j| (j, s.get(j))).collect()
+}

@@ -1,0 +1,751 @@
+//! Fitting the skeleton to each frame's evidence by particle swarm
+//! optimisation (the paper's section 3.4 and section 4): an *initial step*
+//! that finds the root pose and the 8 link lengths of a person in a T-pose
+//! with the angles fixed, then a *prediction step* per frame that searches the
+//! 20 angles and the root pose around the previous frame's solution.
+//!
+//! Beyond the paper: the prediction centre extrapolates the last two frames
+//! (damped constant velocity), the link lengths are searched as scale factors
+//! of an average adult of the observed height (so they stay anthropometric),
+//! a fit whose cost stays high is declared lost, and a lost person is found
+//! again from a standing pose without needing a T-pose.
+
+use glam::{Vec3, Vec3A};
+use pso::{Bounds, Init, Problem, Pso, PsoParams};
+use rand::SeedableRng;
+use rand_pcg::Pcg64Mcg;
+
+use crate::body::{BodyModel, N_ANGLES, N_LENGTHS, N_ROOT};
+use crate::fitness::{
+    cost, cost_partial, Evidence, FitnessForm, FitnessParams, PartialBase, Scratch,
+};
+use crate::Error;
+use dh_skeleton::HumanModel;
+
+/// Index of the root parameters in a full parameter vector.
+const ROOT: usize = N_ANGLES;
+/// Index of the length scales in a full parameter vector.
+const SCALES: usize = N_ANGLES + N_ROOT;
+/// Length of a full parameter vector: angles, root, length scales.
+const FULL: usize = N_ANGLES + N_ROOT + N_LENGTHS;
+/// The angles of each limb (left arm, right arm, left leg, right leg).
+const LIMBS: [[usize; 4]; 4] = [
+    [0, 1, 2, 3],
+    [4, 5, 6, 7],
+    [12, 13, 14, 15],
+    [16, 17, 18, 19],
+];
+
+/// Which swarm a search uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Stage {
+    Init,
+    Body,
+    /// One limb (index into `LIMBS`).
+    Limb(usize),
+}
+
+/// Length slots that share one scale in the initial step: head (l1),
+/// shoulder width (l2), arm (l3, l4), torso and legs (l5, l7, l8), hip width
+/// (l6).
+const LENGTH_GROUPS: [&[usize]; 5] = [&[0], &[1], &[2, 3], &[4, 6, 7], &[5]];
+
+/// Settings of the tracker.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrackerParams {
+    /// The fitness.
+    pub fitness: FitnessParams,
+    /// Particles of the initial step.
+    pub init_particles: usize,
+    /// Iterations of the initial step.
+    pub init_iterations: usize,
+    /// Particles per frame of the prediction step.
+    pub particles: usize,
+    /// Iterations per frame of the prediction step.
+    pub iterations: usize,
+    /// Particles of each limb's search in the prediction step.
+    pub limb_particles: usize,
+    /// Iterations of each limb's search in the prediction step.
+    pub limb_iterations: usize,
+    /// Half-width of the initial spread of each angle around the prediction
+    /// (degrees).
+    pub angle_spread_deg: f32,
+    /// Half-width of the initial spread of the root position (metres).
+    pub translation_spread: f32,
+    /// Half-width of the initial spread of the root rotations (degrees).
+    pub rotation_spread_deg: f32,
+    /// How far each anatomical limit is relaxed for the optimiser (degrees;
+    /// human-model.md suggests 5–10).
+    pub limit_margin_deg: f32,
+    /// Share of the last frame-to-frame change added to the prediction
+    /// (0: previous pose, 1: constant velocity).
+    pub velocity_damping: f32,
+    /// A fit with a cost above this is declared lost.
+    pub lost_cost: f32,
+    /// Fewer GNG nodes than this: no person.
+    pub min_nodes: usize,
+    /// Assume the first frame with a person shows a T-pose (the paper's
+    /// initial step). When false, the lengths of an average adult of the
+    /// observed height are used and the search starts from standing.
+    pub tpose_init: bool,
+    /// Seed of the tracker's random numbers.
+    pub seed: u64,
+}
+
+impl Default for TrackerParams {
+    fn default() -> Self {
+        TrackerParams {
+            fitness: FitnessParams::default(),
+            init_particles: 48,
+            init_iterations: 80,
+            particles: 20,
+            iterations: 15,
+            limb_particles: 12,
+            limb_iterations: 12,
+            angle_spread_deg: 12.0,
+            translation_spread: 0.06,
+            rotation_spread_deg: 8.0,
+            limit_margin_deg: 7.5,
+            velocity_damping: 0.5,
+            lost_cost: 0.55,
+            min_nodes: 20,
+            tpose_init: true,
+            seed: 0x5eed,
+        }
+    }
+}
+
+impl TrackerParams {
+    /// Checks the settings.
+    pub fn validate(&self) -> Result<(), Error> {
+        self.fitness.validate()?;
+        let positive = |name: &'static str, v: usize| {
+            if v == 0 {
+                Err(Error::InvalidParameter {
+                    name,
+                    reason: "must be at least 1".into(),
+                })
+            } else {
+                Ok(())
+            }
+        };
+        positive("init_particles", self.init_particles)?;
+        positive("init_iterations", self.init_iterations)?;
+        positive("particles", self.particles)?;
+        positive("iterations", self.iterations)?;
+        positive("limb_particles", self.limb_particles)?;
+        positive("limb_iterations", self.limb_iterations)?;
+        for (name, v) in [
+            ("angle_spread_deg", self.angle_spread_deg),
+            ("translation_spread", self.translation_spread),
+            ("rotation_spread_deg", self.rotation_spread_deg),
+            ("lost_cost", self.lost_cost),
+        ] {
+            if !v.is_finite() || v <= 0.0 {
+                return Err(Error::InvalidParameter {
+                    name,
+                    reason: format!("must be finite and > 0, got {v}"),
+                });
+            }
+        }
+        for (name, v) in [
+            ("limit_margin_deg", self.limit_margin_deg),
+            ("velocity_damping", self.velocity_damping),
+        ] {
+            if !v.is_finite() || v < 0.0 {
+                return Err(Error::InvalidParameter {
+                    name,
+                    reason: format!("must be finite and >= 0, got {v}"),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// What the tracker did in a frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TrackStatus {
+    /// The initial step ran (lengths estimated) in this frame.
+    Initialised,
+    /// The pose was predicted from the previous frame.
+    Tracked,
+    /// The person was found again after being lost.
+    Reacquired,
+    /// The fit failed (cost above `lost_cost`); the skeleton is the best guess.
+    Lost,
+    /// Too few nodes: no person in view.
+    NoPerson,
+}
+
+impl TrackStatus {
+    /// Whether the frame has a trusted skeleton.
+    #[must_use]
+    pub fn is_tracked(self) -> bool {
+        matches!(
+            self,
+            TrackStatus::Initialised | TrackStatus::Tracked | TrackStatus::Reacquired
+        )
+    }
+}
+
+/// One frame's fit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fit {
+    /// What happened.
+    pub status: TrackStatus,
+    /// The 20 angles (radians).
+    pub angles: [f32; N_ANGLES],
+    /// The root parameters.
+    pub root: [f32; N_ROOT],
+    /// The link lengths (metres).
+    pub lengths: [f32; N_LENGTHS],
+    /// The fitted points (16 joints, then rib points), camera frame.
+    pub points: Vec<Vec3>,
+    /// The best cost.
+    pub cost: f32,
+    /// Fitness evaluations spent.
+    pub evaluations: usize,
+}
+
+/// A PSO problem over some entries of a full parameter vector.
+struct PoseProblem<'a> {
+    body: &'a BodyModel,
+    ev: &'a Evidence,
+    fitness: &'a FitnessParams,
+    height: f32,
+    base_lengths: [f32; N_LENGTHS],
+    template: [f32; FULL],
+    free: &'a [Vec<usize>],
+    bounds: Bounds,
+    scratch: Scratch,
+    fk: Vec<Vec3A>,
+    points: Vec<Vec3>,
+    /// The fixed part of the cost when only a limb moves.
+    partial: Option<PartialBase>,
+}
+
+impl PoseProblem<'_> {
+    fn eval(&mut self, x: &[f64]) -> f32 {
+        let mut full = self.template;
+        for (group, &v) in self.free.iter().zip(x) {
+            for &i in group {
+                full[i] = v as f32;
+            }
+        }
+        let (q, root, lengths) = split(&full, &self.base_lengths);
+        self.body
+            .points(&q, &lengths, &root, &mut self.fk, &mut self.points);
+        match &self.partial {
+            Some(base) => cost_partial(
+                self.fitness,
+                self.height,
+                &self.points,
+                self.ev,
+                &mut self.scratch,
+                base,
+            ),
+            None => cost(
+                self.fitness,
+                self.body,
+                self.height,
+                &self.points,
+                self.ev,
+                &mut self.scratch,
+            ),
+        }
+    }
+}
+
+impl Problem for PoseProblem<'_> {
+    fn dim(&self) -> usize {
+        self.free.len()
+    }
+
+    fn bounds(&self) -> Bounds {
+        self.bounds.clone()
+    }
+
+    fn cost(&self, x: &[f64]) -> f64 {
+        let mut me = PoseProblem {
+            body: self.body,
+            ev: self.ev,
+            fitness: self.fitness,
+            height: self.height,
+            base_lengths: self.base_lengths,
+            template: self.template,
+            free: self.free,
+            bounds: self.bounds.clone(),
+            scratch: Scratch::default(),
+            fk: Vec::new(),
+            points: vec![Vec3::ZERO; self.body.point_count()],
+            partial: self.partial.clone(),
+        };
+        f64::from(me.eval(x))
+    }
+
+    fn cost_batch(&mut self, positions: &[f64], costs: &mut [f64]) {
+        let d = self.free.len();
+        for (x, c) in positions.chunks_exact(d).zip(costs.iter_mut()) {
+            *c = f64::from(self.eval(x));
+        }
+    }
+}
+
+fn split(
+    full: &[f32; FULL],
+    base_lengths: &[f32; N_LENGTHS],
+) -> ([f32; N_ANGLES], [f32; N_ROOT], [f32; N_LENGTHS]) {
+    let mut q = [0.0; N_ANGLES];
+    q.copy_from_slice(&full[..N_ANGLES]);
+    let mut root = [0.0; N_ROOT];
+    root.copy_from_slice(&full[ROOT..ROOT + N_ROOT]);
+    let mut l = [0.0; N_LENGTHS];
+    for i in 0..N_LENGTHS {
+        l[i] = base_lengths[i] * full[SCALES + i];
+    }
+    (q, root, l)
+}
+
+/// The T-pose angles: both shoulders abducted 90 degrees, all else zero.
+#[must_use]
+pub fn tpose_angles() -> [f32; N_ANGLES] {
+    let mut q = [0.0f32; N_ANGLES];
+    q[1] = std::f32::consts::FRAC_PI_2; // left shoulder abduction
+    q[5] = std::f32::consts::FRAC_PI_2; // right shoulder abduction
+    q
+}
+
+/// The frame-to-frame skeleton tracker.
+#[derive(Debug, Clone)]
+pub struct Tracker {
+    params: TrackerParams,
+    body: BodyModel,
+    init_pso: Pso,
+    track_pso: Pso,
+    limb_pso: Pso,
+    rng: Pcg64Mcg,
+    /// Average-adult lengths for the observed height, and the height.
+    height: f32,
+    base_lengths: [f32; N_LENGTHS],
+    /// Estimated length scales (after the initial step).
+    scales: Option<[f32; N_LENGTHS]>,
+    prev: Option<[f32; FULL]>,
+    prev2: Option<[f32; FULL]>,
+    lost: bool,
+    angle_lo: [f32; N_ANGLES],
+    angle_hi: [f32; N_ANGLES],
+}
+
+impl Tracker {
+    /// A tracker for a scene whose up direction (camera frame) is `up`.
+    pub fn new(params: TrackerParams, up: Vec3) -> Result<Self, Error> {
+        params.validate()?;
+        if !up.is_finite() || up.length_squared() < 1e-12 {
+            return Err(Error::InvalidParameter {
+                name: "up",
+                reason: format!("not a direction: {up:?}"),
+            });
+        }
+        let body = BodyModel::new(up);
+        let init_pso = PsoParams::default()
+            .particles(params.init_particles)
+            .iterations(params.init_iterations)
+            .build()?;
+        let track_pso = PsoParams::default()
+            .particles(params.particles)
+            .iterations(params.iterations)
+            .build()?;
+        let limb_pso = PsoParams::default()
+            .particles(params.limb_particles)
+            .iterations(params.limb_iterations)
+            .build()?;
+        let margin = params.limit_margin_deg.to_radians();
+        let limits = body.human().angle_limits();
+        let mut angle_lo = [0.0f32; N_ANGLES];
+        let mut angle_hi = [0.0f32; N_ANGLES];
+        for i in 0..N_ANGLES {
+            angle_lo[i] = limits[i].0 as f32 - margin;
+            angle_hi[i] = limits[i].1 as f32 + margin;
+        }
+        let rng = Pcg64Mcg::seed_from_u64(params.seed);
+        let mut t = Tracker {
+            params,
+            body,
+            init_pso,
+            track_pso,
+            limb_pso,
+            rng,
+            height: 1.7,
+            base_lengths: [0.0; N_LENGTHS],
+            scales: None,
+            prev: None,
+            prev2: None,
+            lost: false,
+            angle_lo,
+            angle_hi,
+        };
+        t.set_height(1.7);
+        Ok(t)
+    }
+
+    fn set_height(&mut self, h: f32) {
+        self.height = h.clamp(1.0, 2.2);
+        let l = HumanModel::average_adult_lengths(f64::from(self.height));
+        for i in 0..N_LENGTHS {
+            self.base_lengths[i] = l[i] as f32;
+        }
+    }
+
+    /// The body model used.
+    #[must_use]
+    pub fn body(&self) -> &BodyModel {
+        &self.body
+    }
+
+    /// The body height in use (metres).
+    #[must_use]
+    pub fn height(&self) -> f32 {
+        self.height
+    }
+
+    /// The current link lengths (metres).
+    #[must_use]
+    pub fn lengths(&self) -> [f32; N_LENGTHS] {
+        let s = self.scales.unwrap_or([1.0; N_LENGTHS]);
+        std::array::from_fn(|i| self.base_lengths[i] * s[i])
+    }
+
+    /// Forgets the person (the next frame starts over).
+    pub fn reset(&mut self) {
+        self.prev = None;
+        self.prev2 = None;
+        self.scales = None;
+        self.lost = false;
+    }
+
+    /// Fits one frame. `height_hint` is the person's height estimated from
+    /// the cloud (used before the lengths are known).
+    pub fn step(&mut self, ev: &Evidence, height_hint: Option<f32>) -> Result<Fit, Error> {
+        let Some(centroid) = ev
+            .centroid()
+            .filter(|_| ev.node_count() >= self.params.min_nodes)
+        else {
+            self.prev2 = None;
+            self.lost = self.prev.is_some() || self.lost;
+            return Ok(self.no_person());
+        };
+        if self.scales.is_none() {
+            if let Some(h) = height_hint.filter(|h| h.is_finite()) {
+                self.set_height(h);
+            }
+            return self.initial_step(ev, centroid);
+        }
+        if self.lost || self.prev.is_none() {
+            return self.reacquire(ev, centroid);
+        }
+        self.predict(ev)
+    }
+
+    fn no_person(&self) -> Fit {
+        let full = self
+            .prev
+            .unwrap_or_else(|| self.standing_template(Vec3::ZERO));
+        self.make_fit(TrackStatus::NoPerson, &full, f32::INFINITY, 0, None)
+    }
+
+    /// Root position guess: the node centroid pushed back by the trunk's
+    /// half-depth (the nodes lie on the visible front surface).
+    fn root_guess(&self, centroid: Vec3) -> Vec3 {
+        let back = centroid.normalize_or(Vec3::Z) * (0.06 * self.height);
+        // The centroid of a standing body's visible surface is near the
+        // hips' height plus a little; the search covers the rest.
+        centroid + back
+    }
+
+    fn standing_template(&self, root_pos: Vec3) -> [f32; FULL] {
+        let mut full = [0.0f32; FULL];
+        full[ROOT] = root_pos.x;
+        full[ROOT + 1] = root_pos.y;
+        full[ROOT + 2] = root_pos.z;
+        let s = self.scales.unwrap_or([1.0; N_LENGTHS]);
+        full[SCALES..].copy_from_slice(&s);
+        full
+    }
+
+    fn initial_step(&mut self, ev: &Evidence, centroid: Vec3) -> Result<Fit, Error> {
+        let root = self.root_guess(centroid);
+        let mut template = self.standing_template(root);
+        let mut evaluations = 0;
+        if self.params.tpose_init {
+            template[..N_ANGLES].copy_from_slice(&tpose_angles());
+            // Root and lengths, angles fixed (the paper's initial step). The
+            // lengths are searched in groups that a T-pose can tell apart:
+            // a standing T-pose cannot say where along the straight
+            // trunk-and-leg line the hip joint lies, so torso, thigh and
+            // shank share one scale (and so do upper arm and forearm).
+            let mut free: Vec<Vec<usize>> = (ROOT..SCALES).map(|i| vec![i]).collect();
+            for group in LENGTH_GROUPS {
+                free.push(group.iter().map(|&l| SCALES + l).collect());
+            }
+            let lo_hi = |i: usize| -> (f64, f64) {
+                let c = f64::from(template[i]);
+                match i {
+                    _ if i < ROOT + 3 => (c - 0.5, c + 0.5),
+                    _ if i == ROOT + 3 => (-0.8, 0.8),
+                    _ if i < SCALES => (-0.35, 0.35),
+                    _ => (0.8, 1.25),
+                }
+            };
+            let (best, evals, _) = self.run(ev, &template, &free, lo_hi, None, Stage::Init)?;
+            evaluations += evals;
+            template = best;
+        }
+        self.scales = Some(template[SCALES..].try_into().unwrap_or([1.0; N_LENGTHS]));
+        // Then the angles and root with the lengths fixed.
+        let fit = self.refine(ev, template, evaluations, TrackStatus::Initialised, true)?;
+        Ok(fit)
+    }
+
+    fn reacquire(&mut self, ev: &Evidence, centroid: Vec3) -> Result<Fit, Error> {
+        let root = self.root_guess(centroid);
+        let template = self.standing_template(root);
+        // Root only from a standing pose, over all headings.
+        let free: Vec<Vec<usize>> = (ROOT..SCALES).map(|i| vec![i]).collect();
+        let lo_hi = |i: usize| -> (f64, f64) {
+            let c = f64::from(template[i]);
+            match i {
+                _ if i < ROOT + 3 => (c - 0.6, c + 0.6),
+                _ if i == ROOT + 3 => (-std::f64::consts::PI, std::f64::consts::PI),
+                _ => (-1.7, 1.7),
+            }
+        };
+        let (best, evals, _) = self.run(ev, &template, &free, lo_hi, None, Stage::Init)?;
+        self.prev2 = None;
+        self.refine(ev, best, evals, TrackStatus::Reacquired, true)
+    }
+
+    fn predict(&mut self, ev: &Evidence) -> Result<Fit, Error> {
+        let prev = self
+            .prev
+            .unwrap_or_else(|| self.standing_template(Vec3::ZERO));
+        let mut centre = prev;
+        if let Some(p2) = self.prev2 {
+            for i in 0..SCALES {
+                centre[i] += self.params.velocity_damping * (prev[i] - p2[i]);
+            }
+        }
+        self.refine(ev, centre, 0, TrackStatus::Tracked, false)
+    }
+
+    /// Searches angles and root around `centre` (lengths fixed), in stages
+    /// (hierarchical PSO, as in partitioned-sampling trackers): first the
+    /// root, trunk and head with the limbs as predicted, then each limb on
+    /// its own with the trunk fixed. Each stage is a small search that
+    /// converges in few evaluations, where one 26-dimensional swarm would
+    /// need many more.
+    fn refine(
+        &mut self,
+        ev: &Evidence,
+        mut centre: [f32; FULL],
+        evaluations: usize,
+        status: TrackStatus,
+        wide: bool,
+    ) -> Result<Fit, Error> {
+        for i in 0..N_ANGLES {
+            centre[i] = centre[i].clamp(self.angle_lo[i], self.angle_hi[i]);
+        }
+        let k = if wide { 3.0 } else { 1.0 };
+        let angle_spread = f64::from(self.params.angle_spread_deg.to_radians()) * k;
+        let mut total = evaluations;
+        // Stage 1: root, trunk, head.
+        let trunk: Vec<Vec<usize>> = (ROOT..SCALES).chain(8..12).map(|i| vec![i]).collect();
+        let (best, evals, _) = self.stage(
+            ev,
+            &centre,
+            &trunk,
+            angle_spread,
+            k,
+            if wide { Stage::Init } else { Stage::Body },
+        )?;
+        total += evals;
+        let mut best = best;
+        // Stage 2: each limb.
+        let mut best_cost = f32::INFINITY;
+        for (li, limb) in LIMBS.iter().enumerate() {
+            let free: Vec<Vec<usize>> = limb.iter().map(|&i| vec![i]).collect();
+            let (b, evals, c) =
+                self.stage(ev, &best, &free, angle_spread * 1.5, k, Stage::Limb(li))?;
+            total += evals;
+            best = b;
+            best_cost = c;
+        }
+        let status = if best_cost > self.params.lost_cost {
+            TrackStatus::Lost
+        } else {
+            status
+        };
+        self.lost = status == TrackStatus::Lost;
+        self.prev2 = if status == TrackStatus::Tracked {
+            self.prev
+        } else {
+            None
+        };
+        self.prev = Some(best);
+        Ok(self.make_fit(status, &best, best_cost, total, Some(ev)))
+    }
+
+    /// One stage of [`Tracker::refine`]: bounds from the anatomical limits
+    /// and the centre, spreads from the settings.
+    fn stage(
+        &mut self,
+        ev: &Evidence,
+        centre: &[f32; FULL],
+        free: &[Vec<usize>],
+        angle_spread: f64,
+        k: f64,
+        which: Stage,
+    ) -> Result<([f32; FULL], usize, f32), Error> {
+        let (lo_a, hi_a) = (self.angle_lo, self.angle_hi);
+        let c = *centre;
+        let lo_hi = move |i: usize| -> (f64, f64) {
+            if i < N_ANGLES {
+                (f64::from(lo_a[i]), f64::from(hi_a[i]))
+            } else if i < ROOT + 3 {
+                (f64::from(c[i]) - 0.5, f64::from(c[i]) + 0.5)
+            } else if i == ROOT + 3 {
+                (
+                    f64::from(c[i]) - std::f64::consts::PI,
+                    f64::from(c[i]) + std::f64::consts::PI,
+                )
+            } else {
+                (-1.9, 1.9)
+            }
+        };
+        let spread: Vec<f64> = free
+            .iter()
+            .map(|g| {
+                let i = g[0];
+                if i < N_ANGLES {
+                    angle_spread
+                } else if i < ROOT + 3 {
+                    f64::from(self.params.translation_spread) * k
+                } else {
+                    f64::from(self.params.rotation_spread_deg.to_radians()) * k
+                }
+            })
+            .collect();
+        self.run(ev, centre, free, lo_hi, Some(&spread), which)
+    }
+
+    /// One PSO run over `free` entries of `template`; returns the best full
+    /// vector, the evaluations and the best cost.
+    fn run(
+        &mut self,
+        ev: &Evidence,
+        template: &[f32; FULL],
+        free: &[Vec<usize>],
+        lo_hi: impl Fn(usize) -> (f64, f64),
+        spread: Option<&[f64]>,
+        which: Stage,
+    ) -> Result<([f32; FULL], usize, f32), Error> {
+        let (lo, hi): (Vec<f64>, Vec<f64>) = free.iter().map(|g| lo_hi(g[0])).unzip();
+        let centre: Vec<f64> = free
+            .iter()
+            .zip(lo.iter().zip(&hi))
+            .map(|(g, (&l, &h))| f64::from(template[g[0]]).clamp(l, h))
+            .collect();
+        let bounds = Bounds::new(lo, hi)?;
+        let partial = match which {
+            Stage::Limb(li) if self.params.fitness.form != FitnessForm::Literal => {
+                let (q, root, lengths) = split(template, &self.base_lengths);
+                let mut fk = Vec::new();
+                let mut pts = vec![Vec3::ZERO; self.body.point_count()];
+                self.body.points(&q, &lengths, &root, &mut fk, &mut pts);
+                let moving = self.body.limb_links(li);
+                Some(PartialBase::new(
+                    &self.params.fitness,
+                    &self.body,
+                    self.height,
+                    &pts,
+                    ev,
+                    &moving,
+                ))
+            }
+            _ => None,
+        };
+        let mut problem = PoseProblem {
+            body: &self.body,
+            ev,
+            fitness: &self.params.fitness,
+            height: self.height,
+            base_lengths: self.base_lengths,
+            template: *template,
+            free,
+            bounds,
+            scratch: Scratch::default(),
+            fk: Vec::new(),
+            points: vec![Vec3::ZERO; self.body.point_count()],
+            partial,
+        };
+        let pso = match which {
+            Stage::Init => &self.init_pso,
+            Stage::Body => &self.track_pso,
+            Stage::Limb(_) => &self.limb_pso,
+        };
+        let default_spread: Vec<f64>;
+        let spread = match spread {
+            Some(s) => s,
+            None => {
+                let b = problem.bounds.clone();
+                default_spread = b
+                    .lower()
+                    .iter()
+                    .zip(b.upper())
+                    .map(|(l, h)| (h - l) * 0.5)
+                    .collect();
+                &default_spread
+            }
+        };
+        let result = pso.minimize(
+            &mut problem,
+            Init::Around {
+                center: &centre,
+                spread,
+                keep_center: true,
+            },
+            &mut self.rng,
+        )?;
+        let mut best = *template;
+        for (g, &v) in free.iter().zip(&result.best_position) {
+            for &i in g {
+                best[i] = v as f32;
+            }
+        }
+        Ok((best, result.evaluations, result.best_cost as f32))
+    }
+
+    fn make_fit(
+        &self,
+        status: TrackStatus,
+        full: &[f32; FULL],
+        cost: f32,
+        evaluations: usize,
+        _ev: Option<&Evidence>,
+    ) -> Fit {
+        let (angles, root, lengths) = split(full, &self.base_lengths);
+        let mut fk = Vec::new();
+        let mut points = vec![Vec3::ZERO; self.body.point_count()];
+        self.body
+            .points(&angles, &lengths, &root, &mut fk, &mut points);
+        Fit {
+            status,
+            angles,
+            root,
+            lengths,
+            points,
+            cost,
+            evaluations,
+        }
+    }
+}
