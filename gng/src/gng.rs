@@ -12,7 +12,7 @@
 use crate::graph::Graph;
 use crate::params::{GngParams, Inherit, Insertion, Metric, Search};
 use crate::search::{grid::Grid, linear::Soa, Nearest2};
-use crate::GngError;
+use crate::{scan, GngError};
 
 /// Coordinates beyond this magnitude are rejected, so that squared
 /// distances stay finite in `f32`.
@@ -49,12 +49,38 @@ pub struct Gng<const D: usize> {
     util_inv: f64,
     err_keep: f64,
     util_keep: f64,
+    /// `1 / err_keep`, `1 / util_keep`.
+    err_grow: f64,
+    util_grow: f64,
     since_insert: usize,
     since_check: usize,
     pub(crate) signals: u64,
     pub(crate) inserted: u64,
     pub(crate) removed: u64,
     scratch: Vec<u32>,
+}
+
+/// Eqs. 5-6: moves node `i` by `eps` of its distance to `v`, and tells the
+/// search structure.
+#[inline(always)]
+fn move_node<const D: usize>(
+    pos: &mut [[f32; D]],
+    index: &mut Index<D>,
+    i: u32,
+    v: &[f32; D],
+    eps: f32,
+) {
+    let p = &mut pos[i as usize];
+    let mut step = 0.0f32;
+    for j in 0..D {
+        let d = eps * (v[j] - p[j]);
+        p[j] += d;
+        step = step.max(d.abs());
+    }
+    match index {
+        Index::Linear(s) => s.moved(i, p),
+        Index::Grid(g) => g.moved(i, p, step),
+    }
 }
 
 /// The search structure in use, kept in step with the graph.
@@ -89,6 +115,14 @@ pub(crate) fn check_signal<const D: usize>(v: &[f32; D]) -> Result<(), GngError>
 pub(crate) fn check_points<const D: usize>(points: &[[f32; D]]) -> Result<(), GngError> {
     if points.is_empty() {
         return Err(GngError::EmptyPointSet);
+    }
+    // fast path: one vectorisable pass (NaN and infinities fail `<=` too)
+    let ok = points
+        .as_flattened()
+        .iter()
+        .fold(true, |ok, x| ok & (x.abs() <= COORD_LIMIT));
+    if ok {
+        return Ok(());
     }
     for (point, p) in points.iter().enumerate() {
         for (coord, &value) in p.iter().enumerate() {
@@ -153,6 +187,8 @@ impl<const D: usize> Gng<D> {
             util_inv: 1.0,
             err_keep,
             util_keep,
+            err_grow: 1.0 / err_keep,
+            util_grow: 1.0 / util_keep,
             since_insert: 0,
             since_check: 0,
             signals: 0,
@@ -283,22 +319,6 @@ impl<const D: usize> Gng<D> {
         }
     }
 
-    #[inline(always)]
-    fn move_towards(&mut self, i: u32, v: &[f32; D], eps: f32) {
-        let p = &mut self.graph.pos[i as usize];
-        let mut step = 0.0f32;
-        for j in 0..D {
-            let d = eps * (v[j] - p[j]);
-            p[j] += d;
-            step = step.max(d.abs());
-        }
-        let p = *p;
-        match &mut self.index {
-            Index::Linear(s) => s.moved(i, &p),
-            Index::Grid(g) => g.moved(i, &p, step),
-        }
-    }
-
     /// Steps 1-9 for one signal (the network has at least two nodes).
     pub(crate) fn learn(&mut self, v: &[f32; D]) {
         // Step 2, eqs. 1-2.
@@ -319,22 +339,22 @@ impl<const D: usize> Gng<D> {
             let e2 = accumulate(metric, d2);
             self.graph.utility[s1 as usize] += (e2 - e1) * self.util_inv;
         }
-        // Step 5, eqs. 5-6.
+        // Step 5, eqs. 5-6, and step 6, eq. 7: move the winner and its
+        // neighbours, age the winner's edges (ERRATA 2: g1, not s1).
         let (eps_b, eps_n) = (self.params.eps_b, self.params.eps_n);
-        self.move_towards(s1, v, eps_b);
-        for k in 0..self.graph.adj[s1 as usize].len() {
-            let nb = self.graph.adj[s1 as usize][k].node;
-            self.move_towards(nb, v, eps_n);
-        }
-        // Step 6, eq. 7: age the winner's edges (ERRATA 2: g1, not s1).
-        // Step 7: drop edges older than age_max, then nodes left alone.
         let age_max = self.params.age_max;
+        let Graph {
+            pos, adj, edges, ..
+        } = &mut self.graph;
+        move_node(pos, &mut self.index, s1, v, eps_b);
         let mut stale = false;
-        for a in &self.graph.adj[s1 as usize] {
-            let e = &mut self.graph.edges[a.edge as usize];
+        for a in &adj[s1 as usize] {
+            move_node(pos, &mut self.index, a.node, v, eps_n);
+            let e = &mut edges[a.edge as usize];
             e.age += 1;
             stale |= e.age > age_max;
         }
+        // Step 7: drop edges older than age_max, then nodes left alone.
         if stale {
             self.prune_edges(s1);
         }
@@ -394,15 +414,7 @@ impl<const D: usize> Gng<D> {
     }
 
     fn argmax_error(&self) -> u32 {
-        let mut best = 0usize;
-        let mut bv = f64::NEG_INFINITY;
-        for (i, &e) in self.graph.error.iter().enumerate() {
-            if e > bv {
-                bv = e;
-                best = i;
-            }
-        }
-        best as u32
+        scan::argmax(&self.graph.error) as u32
     }
 
     /// Step 8: a node between the largest-error node `q` and its
@@ -464,17 +476,9 @@ impl<const D: usize> Gng<D> {
         if n <= 2 {
             return;
         }
-        let mut l = 0usize;
-        let mut lu = f64::INFINITY;
-        for (i, &u) in self.graph.utility.iter().enumerate() {
-            if u < lu {
-                lu = u;
-                l = i;
-            }
-        }
-        let q = self.argmax_error();
-        let e_max = self.true_error(q);
-        let u_l = lu * self.util_scale;
+        let l = scan::argmin(&self.graph.utility);
+        let e_max = scan::max(&self.graph.error) * self.err_scale;
+        let u_l = self.graph.utility[l] * self.util_scale;
         if e_max <= k * u_l {
             return;
         }
@@ -507,7 +511,7 @@ impl<const D: usize> Gng<D> {
             self.err_scale = 1.0;
             self.err_inv = 1.0;
         } else {
-            self.err_inv = 1.0 / self.err_scale;
+            self.err_inv *= self.err_grow;
         }
         if self.params.utility.is_some() {
             self.util_scale *= self.util_keep;
@@ -517,7 +521,7 @@ impl<const D: usize> Gng<D> {
                 self.util_scale = 1.0;
                 self.util_inv = 1.0;
             } else {
-                self.util_inv = 1.0 / self.util_scale;
+                self.util_inv *= self.util_grow;
             }
         }
     }

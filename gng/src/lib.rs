@@ -42,6 +42,7 @@ mod gng;
 mod graph;
 mod params;
 pub mod reference;
+mod scan;
 mod search;
 mod snapshot;
 mod train;

@@ -419,46 +419,54 @@ impl<const D: usize> Grid<D> {
     /// Exact nearest and second-nearest node of `v`.
     pub fn nearest2(&self, v: &[f32; D], w: &[f32; D], pos: &[[f32; D]]) -> Nearest2 {
         let mut best = Best2::empty();
-        let (flat0, c0, _) = self.cell_of(v);
-        let slack = self.cell * 1e-3 + self.max_drift;
-        let mut wg = [1.0f32; G];
-        let mut vg = [0.0f32; G];
-        wg[..self.g].copy_from_slice(&w[..self.g]);
-        vg[..self.g].copy_from_slice(&v[..self.g]);
-        // gap to the neighbouring cell below / above, per axis
+        // The signal's cell and its offset `f` in it, in cell units; gaps
+        // to neighbouring cells follow from `f` (minus the slack, in cell
+        // units, for binning rounding and drift), squared and weighted.
+        let su = 1e-3 + DRIFT;
+        let mut c0 = [0usize; G];
         let mut lo1 = [f32::INFINITY; G];
         let mut hi1 = [f32::INFINITY; G];
+        let mut near = [f32::INFINITY; G];
+        let mut far = [f32::INFINITY; G];
+        let mut outer = [f32::INFINITY; G];
+        let mut o = [0isize; G];
         for j in 0..self.g {
-            if c0[j] > 0 {
-                lo1[j] = self.gap_sq(j, c0[j], -1, vg[j], wg[j], slack);
+            let t = (v[j] - self.origin[j]) * self.inv;
+            let c = (t as i32).clamp(0, self.max[j]);
+            let f = t - c as f32;
+            let sw = self.cell * w[j];
+            let sq = |gap: f32| {
+                let g = if gap > su { (gap - su) * sw } else { 0.0 };
+                g * g
+            };
+            let has_lo = c > 0;
+            let has_hi = c < self.max[j];
+            if has_lo {
+                lo1[j] = sq(f);
             }
-            if c0[j] + 1 < self.dims[j] {
-                hi1[j] = self.gap_sq(j, c0[j], 1, vg[j], wg[j], slack);
+            if has_hi {
+                hi1[j] = sq(1.0 - f);
+            }
+            c0[j] = c as usize;
+            if f >= 0.5 {
+                (near[j], far[j]) = (hi1[j], lo1[j]);
+                o[j] = self.stride[j] as isize;
+                if c + 2 <= self.max[j] {
+                    outer[j] = sq(2.0 - f);
+                }
+            } else {
+                (near[j], far[j]) = (lo1[j], hi1[j]);
+                o[j] = -(self.stride[j] as isize);
+                if c >= 2 {
+                    outer[j] = sq(1.0 + f);
+                }
             }
         }
+        let flat0 = c0[0] + self.stride[1] * c0[1] + self.stride[2] * c0[2];
         // Shell 0, then the 2x2x2 block of cells toward the corner of the
         // signal's cell it is nearest to: everything outside the block is
         // at least half a cell away.
         self.scan_cell(flat0, v, w, pos, &mut best);
-        let mut near = [f32::INFINITY; G];
-        let mut far = [f32::INFINITY; G];
-        let mut outer = [f32::INFINITY; G];
-        let mut dir = [0isize; G];
-        for j in 0..self.g {
-            let up = hi1[j] <= lo1[j];
-            (near[j], far[j], dir[j]) = if up {
-                (hi1[j], lo1[j], 1)
-            } else {
-                (lo1[j], hi1[j], -1)
-            };
-            if near[j] < f32::INFINITY {
-                let o = if up { 2 } else { -2 };
-                if (c0[j] as isize + o) >= 0 && ((c0[j] as isize + o) as usize) < self.dims[j] {
-                    outer[j] = self.gap_sq(j, c0[j], o, vg[j], wg[j], slack);
-                }
-            }
-        }
-        let o: [isize; G] = std::array::from_fn(|j| dir[j] * self.stride[j] as isize);
         let block = [
             (near[0], o[0]),
             (near[1], o[1]),
@@ -489,7 +497,8 @@ impl<const D: usize> Grid<D> {
         let gaps = [lo1[0], hi1[0], lo1[1], hi1[1], lo1[2], hi1[2], 0.0];
         for (k, ix) in NEIGHBOUR_GAPS.iter().enumerate() {
             let (x, y, z) = NEIGHBOURS[k];
-            if (x == 0 || x == dir[0]) && (y == 0 || y == dir[1]) && (z == 0 || z == dir[2]) {
+            let dir = |j: usize| o[j].signum();
+            if (x == 0 || x == dir(0)) && (y == 0 || y == dir(1)) && (z == 0 || z == dir(2)) {
                 continue; // in the block
             }
             let lb = gaps[ix[0] as usize] + gaps[ix[1] as usize] + gaps[ix[2] as usize];
@@ -501,7 +510,12 @@ impl<const D: usize> Grid<D> {
                 self.scan_cell(cell, v, w, pos, &mut best);
             }
         }
-        // wider shells
+        // wider shells (rare)
+        let slack = self.cell * su;
+        let mut wg = [1.0f32; G];
+        let mut vg = [0.0f32; G];
+        wg[..self.g].copy_from_slice(&w[..self.g]);
+        vg[..self.g].copy_from_slice(&v[..self.g]);
         let mut r = 1usize;
         loop {
             let mut lo = [0usize; G];
