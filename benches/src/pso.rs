@@ -115,24 +115,35 @@ pub fn argmin(f: TestFunction, dim: usize, particles: usize, iterations: usize, 
     argmin::core::State::get_best_cost(result.state())
 }
 
+/// CPU time of the calling thread in nanoseconds (Linux
+/// `/proc/thread-self/schedstat`; exact at context switches, so only good
+/// over many scheduler ticks), or `None` elsewhere.
+fn thread_cpu_ns() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    s.split_whitespace().next()?.parse().ok()
+}
+
 /// Nanoseconds per evaluation of `run` on the trivial cost at
-/// [`OVERHEAD_DIM`], the best of `reps` timed runs after a warm-up.
-fn overhead(run: fn(TestFunction, usize, usize, usize, u64) -> f64, reps: usize) -> f64 {
+/// [`OVERHEAD_DIM`]. After a warm-up, runs repeat for at least `budget_ns`
+/// of wall time; the result is the thread's CPU time over all of them divided
+/// by their evaluations, so time spent preempted on a shared machine is not
+/// counted (where the CPU clock is unavailable, the best single run's wall
+/// time).
+fn overhead(run: fn(TestFunction, usize, usize, usize, u64) -> f64, budget_ns: u128) -> f64 {
     let evaluations = (PARTICLES * (ITERATIONS + 1)) as f64;
     black_box(run(TRIVIAL, OVERHEAD_DIM, PARTICLES, ITERATIONS, 0));
-    (0..reps)
-        .map(|seed| {
-            let start = Instant::now();
-            black_box(run(
-                TRIVIAL,
-                OVERHEAD_DIM,
-                PARTICLES,
-                ITERATIONS,
-                seed as u64,
-            ));
-            start.elapsed().as_secs_f64() * 1e9 / evaluations
-        })
-        .fold(f64::INFINITY, f64::min)
+    let (cpu0, start) = (thread_cpu_ns(), Instant::now());
+    let (mut runs, mut best_wall) = (0u64, f64::INFINITY);
+    while runs < 3 || start.elapsed().as_nanos() < budget_ns {
+        let t = Instant::now();
+        black_box(run(TRIVIAL, OVERHEAD_DIM, PARTICLES, ITERATIONS, runs));
+        best_wall = best_wall.min(t.elapsed().as_secs_f64() * 1e9);
+        runs += 1;
+    }
+    match (cpu0, thread_cpu_ns()) {
+        (Some(a), Some(b)) if b > a => (b - a) as f64 / (runs as f64 * evaluations),
+        _ => best_wall / evaluations,
+    }
 }
 
 /// Mean best cost of `run` on `f` in 30-D over seeds `0..seeds`.
@@ -149,15 +160,15 @@ pub fn mean_best(
 }
 
 /// Measures and returns the report's JSON line; `quick` keeps it under a
-/// few seconds (fewer timing repetitions; still 10 seeds).
+/// few seconds (0.3 s of timing per solver instead of 2 s; still 10 seeds).
 #[must_use]
 pub fn report(quick: bool) -> Option<serde_json::Value> {
-    let reps = if quick { 3 } else { 15 };
+    let budget_ns = if quick { 300_000_000 } else { 2_000_000_000 };
     let seeds = 10;
     Some(serde_json::json!({
         "bench": "pso",
-        "overhead_ns_per_eval": overhead(ours, reps),
-        "argmin_overhead_ns_per_eval": overhead(argmin, reps),
+        "overhead_ns_per_eval": overhead(ours, budget_ns),
+        "argmin_overhead_ns_per_eval": overhead(argmin, budget_ns),
         "sphere30_best": mean_best(ours, SPHERE, seeds),
         "argmin_sphere30_best": mean_best(argmin, SPHERE, seeds),
         "rosenbrock30_best": mean_best(ours, ROSENBROCK, seeds),

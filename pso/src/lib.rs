@@ -14,8 +14,10 @@
 //! - **Validated once**: [`PsoParams`] is a builder; [`PsoParams::build`]
 //!   checks every rule into a [`Pso`] (one [`PsoError`] variant per rule).
 //! - **Reproducible**: the RNG is passed in; it draws the initial swarm and
-//!   seeds the solver's internal iteration stream (wyrand, fast enough that
-//!   the solver adds a few tens of nanoseconds per evaluation). The same seed
+//!   seeds the solver's internal iteration stream (four lock-step
+//!   xoshiro256++ generators, which the update kernel runs in vector
+//!   registers; the kernel is also compiled for AVX2 and picked at run time
+//!   on CPUs that have it, with bit-identical results). The same seed
 //!   gives bit-identical results, with or without the `rayon` feature's
 //!   `Pso::minimize_parallel`, which draws every random number outside the
 //!   parallel evaluation.
@@ -52,6 +54,9 @@
 //! # Ok::<(), pso::PsoError>(())
 //! ```
 //!
+//! The crate's only `unsafe` is the call into that AVX2 build, made after
+//! the CPU reported the feature (`src/kernel.rs`).
+//!
 //! Dependencies: `rand` (the `Rng` trait the caller's generator implements),
 //! `thiserror` (the error enum), optional `rayon` (parallel evaluation) and
 //! `serde` (serialising parameters and results).
@@ -60,6 +65,7 @@ mod bounds;
 mod error;
 pub mod functions;
 mod init;
+mod kernel;
 mod params;
 mod problem;
 #[cfg(test)]

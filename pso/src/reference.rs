@@ -7,7 +7,7 @@
 use rand::Rng;
 
 use crate::params::{Boundary, Topology, VelocityLimit};
-use crate::stream::{unit_high, unit_low, Stream};
+use crate::stream::{unit_high, unit_low, Stream, LANES};
 use crate::{Bounds, Init, PsoParams};
 
 struct Particle {
@@ -114,8 +114,13 @@ pub(crate) fn run<R: Rng + ?Sized>(
             .map(|&g| swarm[g].best_x.clone())
             .collect();
         for (p, g) in swarm.iter_mut().zip(&social) {
+            // one stream step per group of LANES dimensions
+            let mut words = [0u64; LANES];
             for j in 0..d {
-                let u = stream.next_u64();
+                if j % LANES == 0 {
+                    words = stream.next();
+                }
+                let u = words[j % LANES];
                 let (r1, r2) = (unit_low(u), unit_high(u));
                 // eq. 20 with inertia
                 let mut v = params.inertia * p.v[j]

@@ -1,45 +1,66 @@
-//! The solver's internal random stream for the iteration loop: wyrand
-//! (Wang Yi 2019, the generator of `wyhash` v4, also Go's runtime and the
-//! `fastrand` crate), seeded once per run from the caller's RNG.
+//! The solver's internal random stream for the iteration loop: [`LANES`]
+//! independent xoshiro256++ generators (Blackman & Vigna 2021, "Scrambled
+//! linear pseudorandom number generators", ACM TOMS 47(4)) advanced in
+//! lock-step, seeded once per run from the caller's RNG.
 //!
-//! Its state advances by one addition, so consecutive words do not wait on
-//! each other, and each 64-bit word yields the two attraction weights `r1`,
-//! `r2` of one dimension (32 bits each). The caller's generator still decides
+//! One step of all lanes yields one 64-bit word per lane, and each word the
+//! two attraction weights `r1`, `r2` of one dimension (32 bits each), so one
+//! step serves [`LANES`] dimensions. The lanes use only shifts, rotations,
+//! additions and xors, which the compiler runs side by side in vector
+//! registers inside the update kernel. The caller's generator still decides
 //! everything: the same seed gives the same run.
 
 use rand::Rng;
 
+/// Number of lock-step generators (dimensions served per step).
+pub(crate) const LANES: usize = 4;
+
 /// Bits of `1.0f64`.
 const ONE: u64 = 0x3FF0_0000_0000_0000;
 
-/// wyrand state.
+/// [`LANES`] xoshiro256++ states, word-major (`s[w][lane]`).
 #[derive(Debug, Clone)]
 pub(crate) struct Stream {
-    state: u64,
+    s: [[u64; LANES]; 4],
 }
 
 impl Stream {
-    /// Seeds the stream with one word from `rng`.
+    /// Seeds every lane from `rng` (`4 * LANES` words). An all-zero lane
+    /// (the one state xoshiro must avoid) gets a fixed non-zero word.
     pub(crate) fn from_rng<R: Rng + ?Sized>(rng: &mut R) -> Self {
-        Self {
-            state: rng.next_u64(),
+        let mut s = [[0u64; LANES]; 4];
+        for word in &mut s {
+            for v in word.iter_mut() {
+                *v = rng.next_u64();
+            }
         }
+        for lane in 0..LANES {
+            if (0..4).all(|w| s[w][lane] == 0) {
+                s[0][lane] = 0x9E37_79B9_7F4A_7C15;
+            }
+        }
+        Self { s }
     }
 
-    /// The next 64-bit word.
+    /// One step of every lane: the next word of each.
     #[inline(always)]
-    pub(crate) fn next_u64(&mut self) -> u64 {
-        self.state = self.state.wrapping_add(0xa076_1d64_78bd_642f);
-        let t = u128::from(self.state) * u128::from(self.state ^ 0xe703_7ed1_a0b4_28db);
-        ((t >> 64) as u64) ^ (t as u64)
-    }
-
-    /// Fills `out` with fresh words.
-    #[inline]
-    pub(crate) fn fill(&mut self, out: &mut [u64]) {
-        for w in out {
-            *w = self.next_u64();
+    pub(crate) fn next(&mut self) -> [u64; LANES] {
+        let [s0, s1, s2, s3] = &mut self.s;
+        let mut out = [0u64; LANES];
+        for l in 0..LANES {
+            out[l] = s0[l]
+                .wrapping_add(s3[l])
+                .rotate_left(23)
+                .wrapping_add(s0[l]);
+            let t = s1[l] << 17;
+            s2[l] ^= s0[l];
+            s3[l] ^= s1[l];
+            s1[l] ^= s2[l];
+            s0[l] ^= s3[l];
+            s2[l] ^= t;
+            s3[l] = s3[l].rotate_left(45);
         }
+        out
     }
 }
 
@@ -72,18 +93,87 @@ mod tests {
     }
 
     #[test]
-    fn stream_is_roughly_uniform() {
-        // mean and the share below 1/4 of 40,000 weights: loose 6-sigma bands
-        let mut s = Stream { state: 1 };
-        let (mut sum, mut low, n) = (0.0, 0usize, 20_000);
-        for _ in 0..n {
-            let u = s.next_u64();
-            for r in [unit_low(u), unit_high(u)] {
-                sum += r;
-                low += usize::from(r < 0.25);
+    fn each_lane_is_the_reference_xoshiro256plusplus() {
+        // the scalar algorithm as published, on lane-specific states
+        let mut stream = Stream {
+            s: [
+                [1, 5, 9, 13],
+                [2, 6, 10, 14],
+                [3, 7, 11, 15],
+                [4, 8, 12, 16],
+            ],
+        };
+        let mut scalar: Vec<[u64; 4]> = (0..LANES)
+            .map(|l| {
+                [
+                    4 * l as u64 + 1,
+                    4 * l as u64 + 2,
+                    4 * l as u64 + 3,
+                    4 * l as u64 + 4,
+                ]
+            })
+            .collect();
+        for step in 0..20 {
+            let got = stream.next();
+            for (l, s) in scalar.iter_mut().enumerate() {
+                let expected = s[0].wrapping_add(s[3]).rotate_left(23).wrapping_add(s[0]);
+                let t = s[1] << 17;
+                s[2] ^= s[0];
+                s[3] ^= s[1];
+                s[1] ^= s[2];
+                s[0] ^= s[3];
+                s[2] ^= t;
+                s[3] = s[3].rotate_left(45);
+                assert_eq!(got[l], expected, "step {step} lane {l}");
             }
         }
-        let m = 2.0 * f64::from(n);
+        // the first output for the state {1, 2, 3, 4}: rotl(1 + 4, 23) + 1
+        let mut first = Stream {
+            s: [[1; LANES], [2; LANES], [3; LANES], [4; LANES]],
+        };
+        assert_eq!(first.next()[0], 41_943_041);
+    }
+
+    #[test]
+    fn an_all_zero_seed_is_repaired() {
+        struct Zero;
+        impl rand::RngCore for Zero {
+            fn next_u32(&mut self) -> u32 {
+                0
+            }
+            fn next_u64(&mut self) -> u64 {
+                0
+            }
+            fn fill_bytes(&mut self, dst: &mut [u8]) {
+                dst.fill(0);
+            }
+        }
+        let mut s = Stream::from_rng(&mut Zero);
+        let words: Vec<[u64; LANES]> = (0..4).map(|_| s.next()).collect();
+        assert!(words.iter().flatten().any(|&w| w != 0));
+    }
+
+    #[test]
+    fn weights_are_roughly_uniform() {
+        // mean and the share below 1/4 of 80,000 weights: 6-sigma bands
+        let mut s = Stream {
+            s: [
+                [1, 5, 9, 13],
+                [2, 6, 10, 14],
+                [3, 7, 11, 15],
+                [4, 8, 12, 16],
+            ],
+        };
+        let (mut sum, mut low, steps) = (0.0, 0usize, 10_000);
+        for _ in 0..steps {
+            for u in s.next() {
+                for r in [unit_low(u), unit_high(u)] {
+                    sum += r;
+                    low += usize::from(r < 0.25);
+                }
+            }
+        }
+        let m = (2 * LANES * steps) as f64;
         assert!((sum / m - 0.5).abs() < 6.0 * (1.0 / 12.0 / m).sqrt());
         let share = low as f64 / m;
         assert!((share - 0.25).abs() < 6.0 * (0.25 * 0.75 / m).sqrt());

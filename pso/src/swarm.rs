@@ -8,8 +8,9 @@
 
 use rand::Rng;
 
-use crate::params::{Boundary, Topology, VelocityLimit};
-use crate::stream::{unit_high, unit_low, Stream};
+use crate::kernel::{Coefficients, Kernel, Space};
+use crate::params::{Topology, VelocityLimit};
+use crate::stream::Stream;
 use crate::{Bounds, Control, Init, IterationInfo, PsoError, PsoParams, PsoResult, Termination};
 
 /// Resolves the velocity limit to absolute per-dimension values.
@@ -46,63 +47,6 @@ fn draw_initial<R: Rng + ?Sized>(init: &Init<'_>, bounds: &Bounds, rng: &mut R, 
                 out[j] = x.clamp(lower[j], upper[j]);
             }
         }
-    }
-}
-
-/// Constants of the velocity update.
-#[derive(Clone, Copy)]
-struct Coefficients {
-    w: f64,
-    c1: f64,
-    c2: f64,
-}
-
-/// Eqs. 20-21 for one particle: the velocity update with inertia `w`, the
-/// velocity limit, the position step and the boundary rule. `p` is the
-/// particle's personal best, `g` its neighbourhood's best; `bits[j]` holds
-/// the random weights `r1` (low half) and `r2` (high half) of dimension `j`.
-/// Written with plain comparisons (no `f64::max`) so it vectorises.
-#[inline(always)]
-fn step_particle<const REFLECT: bool>(
-    k: Coefficients,
-    x: &mut [f64],
-    v: &mut [f64],
-    p: &[f64],
-    g: &[f64],
-    bits: &[u64],
-    lower: &[f64],
-    upper: &[f64],
-    vmax: &[f64],
-) {
-    let d = x.len();
-    let (v, p, g, bits) = (&mut v[..d], &p[..d], &g[..d], &bits[..d]);
-    let (lower, upper, vmax) = (&lower[..d], &upper[..d], &vmax[..d]);
-    for j in 0..d {
-        let xj = x[j];
-        let (r1, r2) = (unit_low(bits[j]), unit_high(bits[j]));
-        // eq. 20 with inertia (Shi & Eberhart 1998)
-        let mut vj = k.w * v[j] + k.c1 * r1 * (p[j] - xj) + k.c2 * r2 * (g[j] - xj);
-        let (lim, neg) = (vmax[j], -vmax[j]);
-        vj = if vj > lim { lim } else { vj };
-        vj = if vj < neg { neg } else { vj };
-        // eq. 21
-        let nx = xj + vj;
-        let (lo, hi) = (lower[j], upper[j]);
-        let (nx, vj) = if REFLECT {
-            // mirror at the violated bound, reverse the velocity component
-            let m = if nx < lo { lo + lo - nx } else { nx };
-            let m = if nx > hi { hi + hi - nx } else { m };
-            let flip = if m == nx { vj } else { -vj };
-            // a step longer than the range can still overshoot: clamp
-            let m = if m < lo { lo } else { m };
-            (if m > hi { hi } else { m }, flip)
-        } else {
-            let m = if nx < lo { lo } else { nx };
-            let m = if m > hi { hi } else { m };
-            (m, if m == nx { vj } else { 0.0 })
-        };
-        x[j] = nx;
-        v[j] = vj;
     }
 }
 
@@ -158,14 +102,19 @@ where
 {
     init.validate(bounds)?;
     let vmax = resolve_vmax(&params.velocity_limit, bounds)?;
+    let space = Space {
+        lower: bounds.lower(),
+        upper: bounds.upper(),
+        vmax: &vmax,
+    };
     let n = params.particles;
     let d = bounds.dim();
-    let (lower, upper) = (bounds.lower(), bounds.upper());
     let coeffs = Coefficients {
         w: params.inertia,
         c1: params.c1,
         c2: params.c2,
     };
+    let kernel = Kernel::detect();
 
     // every buffer of the run, allocated once
     let mut pos = vec![0.0; n * d];
@@ -173,7 +122,6 @@ where
     let mut costs = vec![0.0; n];
     let mut pbest_cost = vec![f64::INFINITY; n];
     let mut nbest = vec![0usize; n];
-    let mut bits = vec![0u64; d];
     let mut history = Vec::with_capacity(params.iterations + 1);
 
     // initial swarm: positions, then velocities (y - x) / 2 with y drawn from
@@ -251,7 +199,6 @@ where
             }
         }
         for i in 0..n {
-            stream.fill(&mut bits);
             let row = i * d..(i + 1) * d;
             let g = nbest[i] * d;
             let (x, v, p) = (
@@ -260,14 +207,7 @@ where
                 &pbest_pos[row],
             );
             let g = &pbest_pos[g..g + d];
-            match params.boundary {
-                Boundary::Clamp => {
-                    step_particle::<false>(coeffs, x, v, p, g, &bits, lower, upper, &vmax);
-                }
-                Boundary::Reflect => {
-                    step_particle::<true>(coeffs, x, v, p, g, &bits, lower, upper, &vmax);
-                }
-            }
+            kernel.step(params.boundary, coeffs, x, v, p, g, &mut stream, &space);
         }
 
         eval(&pos, &mut costs);
@@ -350,40 +290,5 @@ mod tests {
         let mut c = [1.0, f64::NAN, f64::INFINITY, f64::NAN];
         assert_eq!(sanitize(&mut c), 2);
         assert_eq!(c, [1.0, f64::INFINITY, f64::INFINITY, f64::INFINITY]);
-    }
-
-    #[test]
-    fn clamp_zeroes_and_reflect_reverses_the_velocity() {
-        let k = Coefficients {
-            w: 1.0,
-            c1: 0.0,
-            c2: 0.0,
-        };
-        let (lo, hi, vmax) = ([0.0, 0.0], [1.0, 1.0], [0.5, 0.5]);
-        let (p, g, r) = ([0.0; 2], [0.0; 2], [0u64; 2]);
-        let mut x = [0.9, 0.5];
-        let mut v = [0.3, -0.2];
-        step_particle::<false>(k, &mut x, &mut v, &p, &g, &r, &lo, &hi, &vmax);
-        assert_eq!(x, [1.0, 0.3]);
-        assert_eq!(v, [0.0, -0.2]);
-        let mut x = [0.9, 0.1];
-        let mut v = [0.3, -0.4];
-        step_particle::<true>(k, &mut x, &mut v, &p, &g, &r, &lo, &hi, &vmax);
-        assert!((x[0] - 0.8).abs() < 1e-12 && (x[1] - 0.3).abs() < 1e-12);
-        assert_eq!(v, [-0.3, 0.4]);
-    }
-
-    #[test]
-    fn velocity_is_limited_before_the_step() {
-        let k = Coefficients {
-            w: 1.0,
-            c1: 0.0,
-            c2: 0.0,
-        };
-        let mut x = [0.0];
-        let mut v = [10.0];
-        let z = [0.0];
-        step_particle::<false>(k, &mut x, &mut v, &z, &z, &[0], &[-5.0], &[5.0], &[2.0]);
-        assert_eq!((x, v), ([2.0], [2.0]));
     }
 }

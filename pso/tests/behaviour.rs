@@ -256,7 +256,7 @@ fn the_same_seed_gives_bit_identical_runs_and_another_seed_does_not() {
 
 #[test]
 fn value_stability_pinned_best_cost() {
-    // Pins the whole chain (rand_pcg stream, initialisation, wyrand stream,
+    // Pins the whole chain (rand_pcg stream, initialisation, xoshiro256++ lanes,
     // update order): a change here changes every seeded result downstream.
     // Rosenbrock uses only + - *, so the value is the same on every IEEE
     // platform (no libm call).
@@ -278,7 +278,7 @@ fn value_stability_pinned_best_cost() {
 
 /// `best_cost` of [`value_stability_pinned_best_cost`], recorded from the
 /// implementation when the stream was fixed.
-const PINNED_ROSENBROCK4_BITS: u64 = 4_660_529_419_871_186_090; // 3779.407414851322
+const PINNED_ROSENBROCK4_BITS: u64 = 4_665_542_412_074_981_688; // 8022.104679083735
 
 #[cfg(feature = "rayon")]
 #[test]
