@@ -235,6 +235,11 @@ impl Pipeline {
             self.gng
                 .train(&self.cloud, Stop::Signals(signals), &mut self.rng)?;
             self.grown = true;
+        } else if self.grown {
+            // Nobody in view: forget the graph, so that a person who comes
+            // back is learned afresh rather than from stale nodes.
+            self.gng = Gng3::new(self.params.gng.clone())?;
+            self.grown = false;
         }
         let t1 = Instant::now();
         let (nodes, degrees): (Vec<Vec3>, Vec<usize>) = if self.cloud.len() >= min_points {

@@ -82,6 +82,9 @@ pub struct TrackerParams {
     pub velocity_damping: f32,
     /// A fit with a cost above this is declared lost.
     pub lost_cost: f32,
+    /// A tracked fit with a cost above this also gets a fresh search from a
+    /// standing pose; the better of the two is kept.
+    pub recover_cost: f32,
     /// Fewer GNG nodes than this: no person.
     pub min_nodes: usize,
     /// Assume the first frame with a person shows a T-pose (the paper's
@@ -108,6 +111,7 @@ impl Default for TrackerParams {
             limit_margin_deg: 7.5,
             velocity_damping: 0.5,
             lost_cost: 0.55,
+            recover_cost: 0.3,
             min_nodes: 20,
             tpose_init: true,
             seed: 0x5eed,
@@ -140,6 +144,7 @@ impl TrackerParams {
             ("translation_spread", self.translation_spread),
             ("rotation_spread_deg", self.rotation_spread_deg),
             ("lost_cost", self.lost_cost),
+            ("recover_cost", self.recover_cost),
         ] {
             if !v.is_finite() || v <= 0.0 {
                 return Err(Error::InvalidParameter {
@@ -444,7 +449,7 @@ impl Tracker {
         if self.lost || self.prev.is_none() {
             return self.reacquire(ev, centroid);
         }
-        self.predict(ev)
+        self.predict(ev, centroid)
     }
 
     fn no_person(&self) -> Fit {
@@ -525,7 +530,7 @@ impl Tracker {
         self.refine(ev, best, evals, TrackStatus::Reacquired, true)
     }
 
-    fn predict(&mut self, ev: &Evidence) -> Result<Fit, Error> {
+    fn predict(&mut self, ev: &Evidence, centroid: Vec3) -> Result<Fit, Error> {
         let prev = self
             .prev
             .unwrap_or_else(|| self.standing_template(Vec3::ZERO));
@@ -535,7 +540,21 @@ impl Tracker {
                 centre[i] += self.params.velocity_damping * (prev[i] - p2[i]);
             }
         }
-        self.refine(ev, centre, 0, TrackStatus::Tracked, false)
+        let mut fit = self.refine(ev, centre, 0, TrackStatus::Tracked, false)?;
+        if fit.cost <= self.params.recover_cost {
+            return Ok(fit);
+        }
+        // A poor fit: also search afresh from a standing pose and keep the
+        // better of the two (a local search cannot leave a wrong basin).
+        let saved = (self.prev, self.prev2, self.lost);
+        let mut again = self.reacquire(ev, centroid)?;
+        if again.cost < fit.cost {
+            again.evaluations += fit.evaluations;
+            return Ok(again);
+        }
+        (self.prev, self.prev2, self.lost) = saved;
+        fit.evaluations += again.evaluations;
+        Ok(fit)
     }
 
     /// Searches angles and root around `centre` (lengths fixed), in stages

@@ -1,0 +1,139 @@
+//! End-to-end tests of the pipeline on rendered clips.
+
+use posture::fitness::{
+    cost, cost_partial, Evidence, FitnessParams, NodeWeighting, PartialBase, Scratch,
+};
+use posture::synth::{Bvh, RenderConfig, SyntheticScene};
+use posture::{BackgroundModel, Joint, Pipeline, PipelineParams, TrackStatus};
+
+/// The bundled CMU walk (always in the repository).
+fn bundled_clip() -> Bvh {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/data/cmu_002_01.bvh");
+    Bvh::load(&path).expect("bundled clip")
+}
+
+fn scene(frames: usize, seed: u64) -> SyntheticScene {
+    let cfg = RenderConfig {
+        max_frames: Some(frames),
+        seed,
+        ..RenderConfig::default()
+    };
+    SyntheticScene::new(&bundled_clip(), &cfg).unwrap()
+}
+
+fn pipeline(scene: &SyntheticScene, seed: u64) -> Pipeline {
+    let mut params = PipelineParams::default();
+    params.tracker.seed = seed;
+    Pipeline::new(
+        params,
+        scene.intrinsics(),
+        BackgroundModel::Image(scene.background()),
+        Some(scene.floor_plane()),
+    )
+    .unwrap()
+}
+
+/// Mean joint error of one frame over the joints with ground truth.
+fn frame_error(out: &posture::FrameOutput, truth: &posture::JointSet) -> f32 {
+    let s = out.skeleton.as_ref().expect("a skeleton");
+    let errs: Vec<f32> = Joint::SCORED
+        .iter()
+        .filter_map(|&j| truth.get(j).map(|t| (s.get(j) - t).length()))
+        .collect();
+    errs.iter().sum::<f32>() / errs.len() as f32
+}
+
+#[test]
+fn tracks_the_t_pose_and_the_start_of_a_walk() {
+    // T-pose hold (10 frames) and the first part of the blend into walking.
+    let scene = scene(20, 3);
+    let mut p = pipeline(&scene, 11);
+    let mut errors = Vec::new();
+    for i in 0..scene.frame_count() {
+        let f = scene.render(i).unwrap();
+        let out = p.process(&f.depth).unwrap();
+        assert!(out.status.is_tracked(), "frame {i}: {:?}", out.status);
+        assert!(out.nodes > 50, "frame {i}: {} nodes", out.nodes);
+        errors.push(frame_error(&out, &f.joints));
+    }
+    let mean = errors.iter().sum::<f32>() / errors.len() as f32;
+    // measured 3.5-4.5 cm on this clip; a broken fit is 10 cm and more
+    assert!(
+        mean < 0.07,
+        "mean joint error {mean} m, per frame {errors:?}"
+    );
+    assert!(errors[0] < 0.07, "initial step error {} m", errors[0]);
+    // the lengths found by the initial step are those of a tall adult
+    let l = p.tracker().lengths();
+    let arm = l[2] + l[3];
+    assert!((0.4..0.65).contains(&arm), "arm length {arm}");
+}
+
+#[test]
+fn same_seed_same_joints() {
+    let scene = scene(6, 5);
+    let run = |seed| {
+        let mut p = pipeline(&scene, seed);
+        (0..scene.frame_count())
+            .map(|i| {
+                p.process(&scene.render(i).unwrap().depth)
+                    .unwrap()
+                    .skeleton
+                    .unwrap()
+                    .joints
+            })
+            .collect::<Vec<_>>()
+    };
+    let a = run(1);
+    assert_eq!(a, run(1));
+    assert_ne!(a, run(2));
+}
+
+#[test]
+fn an_empty_scene_has_no_person() {
+    let scene = scene(2, 1);
+    let mut p = pipeline(&scene, 1);
+    let out = p.process(&scene.background()).unwrap();
+    assert_eq!(out.status, TrackStatus::NoPerson);
+    assert!(out.skeleton.is_none());
+    assert_eq!(out.nodes, 0);
+    // a frame of the wrong size is an error, not a panic
+    let small = posture::DepthImage::empty(10, 10);
+    assert!(p.process(&small).is_err());
+}
+
+#[test]
+fn partial_cost_equals_full_cost() {
+    let scene = scene(1, 1);
+    let f = scene.render(0).unwrap();
+    let body = posture::body::BodyModel::new(scene.floor_plane().normal());
+    let nodes: Vec<glam::Vec3> = (0..50)
+        .filter_map(|i| {
+            f.joints
+                .get(Joint::ALL[i % 16])
+                .map(|p| p + glam::Vec3::splat(0.01 * (i as f32 / 7.0).sin()))
+        })
+        .collect();
+    let ev = Evidence::new(&nodes, &vec![2; nodes.len()], NodeWeighting::Uniform, None).unwrap();
+    let params = FitnessParams::default();
+    let l = dh_skeleton::HumanModel::average_adult_lengths(1.8).map(|v| v as f32);
+    let q = posture::tracker::tpose_angles();
+    let hip = f.joints.get(Joint::CenterHip).unwrap();
+    let root = [hip.x, hip.y, hip.z, 0.1, 0.0, 0.0];
+    let mut fk = Vec::new();
+    let mut pts = vec![glam::Vec3::ZERO; body.point_count()];
+    body.points(&q, &l, &root, &mut fk, &mut pts);
+    let mut scratch = Scratch::default();
+    for limb in 0..4 {
+        let base = PartialBase::new(&params, &body, 1.8, &pts, &ev, &body.limb_links(limb));
+        // move the limb and compare
+        let mut moved = q;
+        moved[[0, 4, 12, 16][limb]] += 0.4;
+        let mut pts2 = pts.clone();
+        body.points(&moved, &l, &root, &mut fk, &mut pts2);
+        let full = cost(&params, &body, 1.8, &pts2, &ev, &mut scratch);
+        let part = cost_partial(&params, 1.8, &pts2, &ev, &mut scratch, &base);
+        assert!((full - part).abs() < 1e-5, "limb {limb}: {full} vs {part}");
+    }
+}
