@@ -3,10 +3,12 @@
 //! A particle swarm evaluates the same tree for hundreds of angle vectors.
 //! [`KinematicTree::fk_batch`] takes them in [`PoseBatch`] and processes
 //! [`LANES`] poses at a time: every frame's transform is held as 12 arrays of
-//! 8 f32 (one value per pose), so each arithmetic step of the fast path
-//! (see `fast.rs`) becomes a plain loop over 8 lanes that the compiler turns
-//! into SIMD instructions, sines and cosines included (`trig.rs`). No
-//! `unsafe`, no intrinsics, no allocation.
+//! 8 f32 (one value per pose), and each DH row (eq. 19, expanded as in
+//! `fast.rs`) is one fused loop over the lanes that the compiler turns into
+//! SIMD instructions, sines and cosines included (`trig.rs`). A group's
+//! angles are first transposed to lanes (up to 64 angles; larger trees read
+//! them lane by lane). Frames without children compute their origin only.
+//! No `unsafe`, no intrinsics, no allocation.
 
 use glam::{Affine3A, Vec3};
 
@@ -144,11 +146,14 @@ impl BatchPositions {
     }
 }
 
+/// A 3-vector on 8 lanes, by component.
+type V3 = [L; 3];
+
 /// A transform on 8 lanes: `r[col][component]`, `t[component]`.
 #[derive(Clone, Copy)]
 struct LaneAffine {
-    r: [[L; 3]; 3],
-    t: [L; 3],
+    r: [V3; 3],
+    t: V3,
 }
 
 const ZERO: L = [0.0; LANES];
@@ -164,150 +169,247 @@ impl LaneAffine {
     };
 }
 
-#[inline(always)]
-fn splat(v: f32) -> L {
-    [v; LANES]
-}
+/// The most angles the batched path transposes into a stack buffer; trees
+/// with more read each lane's angles from the caller's slice directly.
+const MAX_TRANSPOSED_ANGLES: usize = 64;
 
-/// `acc += a * s` per lane.
-#[inline(always)]
-fn madd3(acc: &mut [L; 3], a: &[L; 3], s: &L) {
-    for k in 0..3 {
-        for i in 0..LANES {
-            acc[k][i] += a[k][i] * s[i];
-        }
-    }
-}
-
-/// `a * sa + b * sb` per lane.
-#[inline(always)]
-fn lin2(a: &[L; 3], sa: &L, b: &[L; 3], sb: &L) -> [L; 3] {
-    let mut out = [ZERO; 3];
-    for k in 0..3 {
-        for i in 0..LANES {
-            out[k][i] = a[k][i] * sa[i] + b[k][i] * sb[i];
-        }
-    }
-    out
-}
-
-#[inline(always)]
-fn neg3(a: &[L; 3]) -> [L; 3] {
-    let mut out = *a;
-    for v in out.iter_mut().flatten() {
-        *v = -*v;
-    }
-    out
-}
-
-#[inline(always)]
-fn scale3(a: &[L; 3], s: f32) -> [L; 3] {
-    let mut out = *a;
-    for v in out.iter_mut().flatten() {
-        *v *= s;
-    }
-    out
-}
-
-/// The per-group view of a batch: which pose each lane reads.
+/// The per-group inputs: angles transposed to lanes, lengths.
 struct Group<'a> {
+    /// `angles[k]` = angle `k` of the group's poses (if transposed).
+    angles: [L; MAX_TRANSPOSED_ANGLES],
+    transposed: bool,
+    /// Pose index per lane (for the untransposed fallback and per-pose lengths).
     idx: [usize; LANES],
-    angles: &'a [f32],
+    all_angles: &'a [f32],
     n_angles: usize,
     lengths: BatchLengths<'a>,
     n_lengths: usize,
 }
 
 impl Group<'_> {
-    #[inline(always)]
-    fn param(&self, p: CParam) -> L {
-        match p {
-            CParam::Zero => ZERO,
-            CParam::Const(c) => splat(c),
-            CParam::Length { slot, scale } => match self.lengths {
-                BatchLengths::Shared(l) => splat(scale * l[slot]),
-                BatchLengths::PerPose(l) => self.idx.map(|p| scale * l[p * self.n_lengths + slot]),
-            },
-        }
-    }
-
-    #[inline(always)]
-    fn theta(&self, k: usize, sign: f32, offset: f32) -> L {
-        self.idx
-            .map(|p| sign * self.angles[p * self.n_angles + k] + offset)
-    }
-}
-
-#[inline(always)]
-fn step(op: &Op, p: &LaneAffine, g: &Group<'_>, need_rot: bool) -> LaneAffine {
-    let [p0, p1, p2] = &p.r;
-    match *op {
-        Op::Dh {
-            angle,
-            sign,
-            offset,
-            const_sc,
-            d,
-            a,
-            alpha,
-        } => {
-            let (s, c) = match angle {
-                Some(k) => sin_cos_lanes(&g.theta(k, sign, offset)),
-                None => (splat(const_sc.0), splat(const_sc.1)),
-            };
-            let c0 = lin2(p0, &c, p1, &s);
-            let mut t = p.t;
-            if d != CParam::Zero {
-                madd3(&mut t, p2, &g.param(d));
-            }
-            if a != CParam::Zero {
-                madd3(&mut t, &c0, &g.param(a));
-            }
-            if !need_rot {
-                return LaneAffine { r: p.r, t };
-            }
-            let ns = s.map(|v| -v);
-            let c1 = lin2(p1, &c, p0, &ns);
-            let (y, z) = match alpha {
-                Alpha::Zero => (c1, *p2),
-                Alpha::PlusHalfPi => (*p2, neg3(&c1)),
-                Alpha::MinusHalfPi => (neg3(p2), c1),
-                Alpha::General { c: ca, s: sa } => (
-                    lin2(&c1, &splat(ca), p2, &splat(sa)),
-                    lin2(p2, &splat(ca), &c1, &splat(-sa)),
-                ),
-            };
-            LaneAffine { r: [c0, y, z], t }
-        }
-        Op::Fixed { rot, t: tf } => {
-            let mut t = p.t;
-            for (axis, tp) in p.r.iter().zip(tf) {
-                if tp != CParam::Zero {
-                    madd3(&mut t, axis, &g.param(tp));
+    fn load(&mut self, idx: [usize; LANES]) {
+        self.idx = idx;
+        if self.transposed {
+            let na = self.n_angles;
+            for (i, &p) in idx.iter().enumerate() {
+                let row = &self.all_angles[p * na..(p + 1) * na];
+                for (k, &v) in row.iter().enumerate() {
+                    self.angles[k][i] = v;
                 }
             }
-            if !need_rot {
-                return LaneAffine { r: p.r, t };
+        }
+    }
+
+    /// `theta = sign * q[k] + offset` of a row on the lanes.
+    #[inline(always)]
+    fn theta(&self, k: usize, sign: f32, offset: f32) -> L {
+        let mut th = if self.transposed {
+            self.angles[k]
+        } else {
+            let mut th = ZERO;
+            for i in 0..LANES {
+                th[i] = self.all_angles[self.idx[i] * self.n_angles + k];
             }
-            let r = match rot {
-                Rot::Identity => p.r,
-                Rot::Perm(perm) => perm.map(|(i, s)| scale3(&p.r[i], s)),
-                Rot::General(cols) => cols.map(|col| {
-                    let mut out = [ZERO; 3];
-                    for (axis, w) in p.r.iter().zip(col) {
-                        madd3(&mut out, axis, &splat(w));
+            th
+        };
+        for v in &mut th {
+            *v = sign * *v + offset;
+        }
+        th
+    }
+
+    /// `[sin theta, cos theta]` of a DH row (unused for a fixed frame).
+    #[inline(always)]
+    fn sin_cos(&self, op: &Op) -> [L; 2] {
+        match *op {
+            Op::Dh {
+                angle: Some(k),
+                sign,
+                offset,
+                ..
+            } => {
+                let (s, c) = sin_cos_lanes(&self.theta(k, sign, offset));
+                [s, c]
+            }
+            Op::Dh {
+                angle: None,
+                const_sc,
+                ..
+            } => [[const_sc.0; LANES], [const_sc.1; LANES]],
+            Op::Fixed { .. } => [ZERO; 2],
+        }
+    }
+
+    /// A distance on the lanes, `None` for a constant zero.
+    #[inline(always)]
+    fn dist(&self, p: CParam) -> Option<L> {
+        Some(match p {
+            CParam::Zero => return None,
+            CParam::Const(c) => [c; LANES],
+            CParam::Length { slot, scale } => match self.lengths {
+                BatchLengths::Shared(l) => [scale * l[slot]; LANES],
+                BatchLengths::PerPose(l) => {
+                    let mut v = ZERO;
+                    for i in 0..LANES {
+                        v[i] = scale * l[self.idx[i] * self.n_lengths + slot];
                     }
-                    out
-                }),
-            };
-            LaneAffine { r, t }
+                    v
+                }
+            },
+        })
+    }
+}
+
+/// A DH row (eq. 19) on the lanes, fused into one pass: with the parent's
+/// axes `p0, p1, p2` and origin `pt`, the Rz-rotated axes are
+/// `c0 = cos p0 + sin p1`, `c1 = cos p1 - sin p0`; the origin moves to
+/// `pt + d p2 + a c0`; the twist gives the new y and z from `c1` and `p2`
+/// (`ALPHA`: 0 for 0, 1 for +90°, 2 for -90°, 3 for any other `(cos, sin)`).
+/// `HAS_D` / `HAS_A` skip a zero `d` / `a`; `AXES` computes the axes too
+/// (for frames with children; a leaf needs its origin only).
+#[inline(always)]
+fn dh_kernel<const ALPHA: u8, const HAS_D: bool, const HAS_A: bool, const AXES: bool>(
+    p: &LaneAffine,
+    c: &L,
+    s: &L,
+    d: &L,
+    a: &L,
+    twist: (f32, f32),
+    dst: &mut LaneAffine,
+) {
+    let (ca, sa) = twist;
+    for k in 0..3 {
+        for i in 0..LANES {
+            let (x0, x1, x2) = (p.r[0][k][i], p.r[1][k][i], p.r[2][k][i]);
+            let c0 = c[i] * x0 + s[i] * x1;
+            let mut t = p.t[k][i];
+            if HAS_D {
+                t += d[i] * x2;
+            }
+            if HAS_A {
+                t += a[i] * c0;
+            }
+            dst.t[k][i] = t;
+            if AXES {
+                let c1 = c[i] * x1 - s[i] * x0;
+                dst.r[0][k][i] = c0;
+                let (y, z) = match ALPHA {
+                    0 => (c1, x2),
+                    1 => (x2, -c1),
+                    2 => (-x2, c1),
+                    _ => (ca * c1 + sa * x2, ca * x2 - sa * c1),
+                };
+                dst.r[1][k][i] = y;
+                dst.r[2][k][i] = z;
+            }
         }
     }
 }
 
-/// The root transforms of one group.
-fn root_lanes(roots: &BatchRoots<'_>, idx: &[usize; LANES]) -> LaneAffine {
-    let mut out = LaneAffine::IDENTITY;
+/// Picks the [`dh_kernel`] instance for a row.
+#[inline(always)]
+fn dh_dispatch<const AXES: bool>(
+    p: &LaneAffine,
+    cs: (&L, &L),
+    da: (Option<L>, Option<L>),
+    alpha: Alpha,
+    dst: &mut LaneAffine,
+) {
+    let (c, s) = cs;
+    macro_rules! with_alpha {
+        ($hd:literal, $ha:literal, $d:expr, $a:expr) => {
+            match alpha {
+                Alpha::Zero => dh_kernel::<0, $hd, $ha, AXES>(p, c, s, $d, $a, (1.0, 0.0), dst),
+                Alpha::PlusHalfPi => {
+                    dh_kernel::<1, $hd, $ha, AXES>(p, c, s, $d, $a, (0.0, 1.0), dst)
+                }
+                Alpha::MinusHalfPi => {
+                    dh_kernel::<2, $hd, $ha, AXES>(p, c, s, $d, $a, (0.0, -1.0), dst)
+                }
+                Alpha::General { c: ca, s: sa } => {
+                    dh_kernel::<3, $hd, $ha, AXES>(p, c, s, $d, $a, (ca, sa), dst)
+                }
+            }
+        };
+    }
+    match da {
+        (None, None) => with_alpha!(false, false, &ZERO, &ZERO),
+        (Some(d), None) => with_alpha!(true, false, &d, &ZERO),
+        (None, Some(a)) => with_alpha!(false, true, &ZERO, &a),
+        (Some(d), Some(a)) => with_alpha!(true, true, &d, &a),
+    }
+}
+
+/// The origin of a fixed frame, `pt + R_p tf`, into `t`.
+#[inline(always)]
+fn fixed_origin(p: &LaneAffine, g: &Group<'_>, tf: &[CParam; 3], t: &mut V3) {
+    *t = p.t;
+    for (axis, &tp) in p.r.iter().zip(tf) {
+        if let Some(v) = g.dist(tp) {
+            for k in 0..3 {
+                for i in 0..LANES {
+                    t[k][i] += v[i] * axis[k][i];
+                }
+            }
+        }
+    }
+}
+
+/// The axes of a fixed frame: `R_p R_f`.
+#[inline(always)]
+fn fixed_axes(p: &LaneAffine, rot: &Rot, dst: &mut [V3; 3]) {
+    match rot {
+        Rot::Identity => *dst = p.r,
+        Rot::Perm(perm) => {
+            for (col, &(src, sign)) in dst.iter_mut().zip(perm) {
+                if sign >= 0.0 {
+                    *col = p.r[src];
+                } else {
+                    for k in 0..3 {
+                        for i in 0..LANES {
+                            col[k][i] = -p.r[src][k][i];
+                        }
+                    }
+                }
+            }
+        }
+        Rot::General(cols) => {
+            for (col, w) in dst.iter_mut().zip(cols) {
+                for k in 0..3 {
+                    for i in 0..LANES {
+                        col[k][i] = w[0] * p.r[0][k][i] + w[1] * p.r[1][k][i] + w[2] * p.r[2][k][i];
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// One frame from its parent `p`, written into `dst`; only its origin
+/// when `AXES` is false (the frame has no children).
+#[inline(always)]
+fn step<const AXES: bool>(
+    op: &Op,
+    p: &LaneAffine,
+    g: &Group<'_>,
+    sc: &[L; 2],
+    dst: &mut LaneAffine,
+) {
+    match *op {
+        Op::Dh { d, a, alpha, .. } => {
+            dh_dispatch::<AXES>(p, (&sc[1], &sc[0]), (g.dist(d), g.dist(a)), alpha, dst);
+        }
+        Op::Fixed { rot, t: tf } => {
+            fixed_origin(p, g, &tf, &mut dst.t);
+            if AXES {
+                fixed_axes(p, &rot, &mut dst.r);
+            }
+        }
+    }
+}
+
+/// Fills `out` with the root transforms of one group.
+fn root_lanes(out: &mut LaneAffine, roots: &BatchRoots<'_>, idx: &[usize; LANES]) {
     let mut set = |i: usize, a: &Affine3A| {
         let cols = [a.matrix3.x_axis, a.matrix3.y_axis, a.matrix3.z_axis];
         for (c, col) in cols.iter().enumerate() {
@@ -323,11 +425,16 @@ fn root_lanes(roots: &BatchRoots<'_>, idx: &[usize; LANES]) -> LaneAffine {
         BatchRoots::Shared(a) => (0..LANES).for_each(|i| set(i, a)),
         BatchRoots::PerPose(all) => (0..LANES).for_each(|i| set(i, &all[idx[i]])),
         BatchRoots::Params(p) => {
-            let get = |j: usize| idx.map(|pose| p[pose * 6 + j]);
-            let (sx, cx) = sin_cos_lanes(&get(3));
-            let (sy, cy) = sin_cos_lanes(&get(4));
-            let (sz, cz) = sin_cos_lanes(&get(5));
-            out.t = [get(0), get(1), get(2)];
+            let mut v = [ZERO; 6];
+            for (i, &pose) in idx.iter().enumerate() {
+                for (j, vj) in v.iter_mut().enumerate() {
+                    vj[i] = p[pose * 6 + j];
+                }
+            }
+            let (sx, cx) = sin_cos_lanes(&v[3]);
+            let (sy, cy) = sin_cos_lanes(&v[4]);
+            let (sz, cz) = sin_cos_lanes(&v[5]);
+            out.t = [v[0], v[1], v[2]];
             // R = Rz(rz) Ry(ry) Rx(rx), by columns.
             for i in 0..LANES {
                 out.r[0][0][i] = cz[i] * cy[i];
@@ -342,7 +449,30 @@ fn root_lanes(roots: &BatchRoots<'_>, idx: &[usize; LANES]) -> LaneAffine {
             }
         }
     }
-    out
+}
+
+/// The slot `s` to read and the distinct slot `d` to write.
+#[inline(always)]
+fn read_write(slots: &mut [LaneAffine], s: usize, d: usize) -> (&LaneAffine, &mut LaneAffine) {
+    if s < d {
+        let (lo, hi) = slots.split_at_mut(d);
+        (&lo[s], &mut hi[0])
+    } else {
+        let (lo, hi) = slots.split_at_mut(s);
+        (&hi[0], &mut lo[d])
+    }
+}
+
+/// Writes the lanes `..valid` of `v` at `dst[at..]`.
+#[inline(always)]
+fn write_lanes(dst: &mut [f32], at: usize, v: &L, valid: usize) {
+    if valid == LANES {
+        dst[at..at + LANES].copy_from_slice(v);
+    } else {
+        for (d, s) in dst[at..at + valid].iter_mut().zip(v) {
+            *d = *s;
+        }
+    }
 }
 
 fn first_non_finite(v: &[f32]) -> Option<usize> {
@@ -411,30 +541,48 @@ impl KinematicTree {
             return Ok(());
         }
         let mut slots = [LaneAffine::IDENTITY; MAX_LIVE_TRANSFORMS];
+        let mut root = LaneAffine::IDENTITY;
+        let mut leaf = LaneAffine::IDENTITY;
+        let mut g = Group {
+            angles: [ZERO; MAX_TRANSPOSED_ANGLES],
+            transposed: na <= MAX_TRANSPOSED_ANGLES,
+            idx: [0; LANES],
+            all_angles: batch.angles,
+            n_angles: na,
+            lengths: batch.lengths,
+            n_lengths: nl,
+        };
         for start in (0..n).step_by(LANES) {
             let valid = (n - start).min(LANES);
             let idx: [usize; LANES] = std::array::from_fn(|i| start + i.min(valid - 1));
-            let g = Group {
-                idx,
-                angles: batch.angles,
-                n_angles: na,
-                lengths: batch.lengths,
-                n_lengths: nl,
-            };
-            let root = root_lanes(&batch.roots, &idx);
+            g.load(idx);
+            root_lanes(&mut root, &batch.roots, &idx);
             for (f, c) in self.compiled.iter().enumerate() {
-                let parent = match c.src {
-                    Src::Root => &root,
-                    Src::Slot(s) => &slots[s],
+                let sc = &g.sin_cos(&c.op);
+                // Compiled slots: a frame's own slot differs from its parent's.
+                let t = match (c.src, c.store) {
+                    (Src::Root, None) => {
+                        step::<false>(&c.op, &root, &g, sc, &mut leaf);
+                        &leaf.t
+                    }
+                    (Src::Slot(s), None) => {
+                        step::<false>(&c.op, &slots[s], &g, sc, &mut leaf);
+                        &leaf.t
+                    }
+                    (Src::Root, Some(d)) => {
+                        step::<true>(&c.op, &root, &g, sc, &mut slots[d]);
+                        &slots[d].t
+                    }
+                    (Src::Slot(s), Some(d)) => {
+                        let (parent, dst) = read_write(&mut slots, s, d);
+                        step::<true>(&c.op, parent, &g, sc, dst);
+                        &dst.t
+                    }
                 };
-                let m = step(&c.op, parent, &g, c.store.is_some());
                 let at = f * n + start;
-                out.x[at..at + valid].copy_from_slice(&m.t[0][..valid]);
-                out.y[at..at + valid].copy_from_slice(&m.t[1][..valid]);
-                out.z[at..at + valid].copy_from_slice(&m.t[2][..valid]);
-                if let Some(s) = c.store {
-                    slots[s] = m;
-                }
+                write_lanes(&mut out.x, at, &t[0], valid);
+                write_lanes(&mut out.y, at, &t[1], valid);
+                write_lanes(&mut out.z, at, &t[2], valid);
             }
         }
         Ok(())

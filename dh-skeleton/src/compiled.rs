@@ -152,11 +152,8 @@ pub(crate) fn compile(frames: &[FrameSpec]) -> Result<Vec<CompiledFrame>, Error>
             // A parent has a child (this frame), so it was given a slot.
             Some(p) => Src::Slot(slot_of[p].unwrap_or_default()),
         };
-        if let (Some(p), Src::Slot(s)) = (f.parent, src) {
-            if last_child[p] == Some(i) {
-                free.push(s);
-            }
-        }
+        // The frame's own slot is taken before its parent's is released, so
+        // a frame is never written over the transform it is computed from.
         let store = if last_child[i].is_some() {
             Some(free.pop().ok_or(Error::TooManyLiveTransforms {
                 frame: i,
@@ -165,6 +162,11 @@ pub(crate) fn compile(frames: &[FrameSpec]) -> Result<Vec<CompiledFrame>, Error>
         } else {
             None
         };
+        if let (Some(p), Src::Slot(s)) = (f.parent, src) {
+            if last_child[p] == Some(i) {
+                free.push(s);
+            }
+        }
         slot_of[i] = store;
         let op = match &f.kind {
             FrameKind::Fixed {

@@ -58,6 +58,12 @@ mod spec;
 mod tree;
 mod trig;
 
+/// The `glam` this crate's fast paths take and return (re-exported so callers
+/// use the same version).
+pub use glam;
+/// The `nalgebra` of the reference path (re-exported likewise).
+pub use nalgebra;
+
 pub use batch::{BatchLengths, BatchPositions, BatchRoots, FrameColumn, PoseBatch, LANES};
 pub use compiled::MAX_LIVE_TRANSFORMS;
 pub use dh::dh_transform;

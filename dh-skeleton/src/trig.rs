@@ -1,16 +1,23 @@
 //! A branch-free f32 sine and cosine that the compiler can vectorise.
 //!
 //! `std`'s `f32::sin_cos` calls libm once per value and does not vectorise;
-//! the fast and batched FK paths need 20 of them per pose. This one reduces
-//! the argument by `pi / 2` in f64 (exact enough for any `|x| < 2^40`), then
-//! evaluates Taylor polynomials of degree 9 (sine) and 8 (cosine) on
-//! `|r| <= pi / 4`, where their truncation error is below 3e-8, and picks the
-//! quadrant with bit operations only. Non-finite input gives NaN.
+//! the fast and batched FK paths need 20 of them per pose. This one rounds
+//! `x * 2 / pi` to the nearest integer `k` with the float "magic number"
+//! trick, reduces `r = x - k pi / 2` with a three-part Cody–Waite split of
+//! `pi / 2` (the constants of Cephes' `sinf`, doubled), evaluates Taylor
+//! polynomials of degree 9 (sine) and 8 (cosine) on `|r| <= pi / 4`, where
+//! their truncation error is below 3e-8, and picks the quadrant from the low
+//! bits of `k` with bit operations only. Non-finite input gives NaN. The
+//! reduction is exact enough for `|x| < 1e4` (absolute error below 3e-7).
 
-use std::f64::consts::{FRAC_2_PI, FRAC_PI_2};
-
-/// 1.5 * 2^52: adding it rounds an f64 to an integer held in the low bits.
-const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
+/// 1.5 * 2^23: adding it rounds an f32 to an integer held in the low bits.
+const ROUND_MAGIC: f32 = 12_582_912.0;
+const FRAC_2_PI: f32 = std::f32::consts::FRAC_2_PI;
+/// `pi / 2 = P1 + P2 + P3`, `P1` and `P2` with short mantissas so that
+/// `k * P1` and `k * P2` are exact.
+const P1: f32 = 1.570_312_5;
+const P2: f32 = 4.837_513e-4;
+const P3: f32 = 7.549_79e-8;
 
 const S3: f32 = -1.0 / 6.0;
 const S5: f32 = 1.0 / 120.0;
@@ -21,14 +28,13 @@ const C4: f32 = 1.0 / 24.0;
 const C6: f32 = -1.0 / 720.0;
 const C8: f32 = 1.0 / 40_320.0;
 
-/// `(sin x, cos x)`, absolute error below 1e-7 for `|x| < 1e4`.
+/// `(sin x, cos x)`, absolute error below 3e-7 for `|x| < 1e4`.
 #[inline(always)]
 pub(crate) fn sin_cos(x: f32) -> (f32, f32) {
-    let xd = f64::from(x);
-    let shifted = xd * FRAC_2_PI + ROUND_MAGIC;
-    let quadrant = (shifted.to_bits() & 3) as u32;
+    let shifted = x * FRAC_2_PI + ROUND_MAGIC;
+    let quadrant = shifted.to_bits() & 3;
     let k = shifted - ROUND_MAGIC;
-    let r = (xd - k * FRAC_PI_2) as f32;
+    let r = ((x - k * P1) - k * P2) - k * P3;
     let r2 = r * r;
     let s = r + r * r2 * (S3 + r2 * (S5 + r2 * (S7 + r2 * S9)));
     let c = 1.0 + r2 * (C2 + r2 * (C4 + r2 * (C6 + r2 * C8)));
@@ -65,15 +71,15 @@ mod tests {
     #[test]
     fn matches_std_over_a_wide_range() {
         let mut worst = 0.0f64;
-        for i in -200_000..=200_000 {
-            let x = i as f32 * 1e-3; // -200 .. 200 rad
+        for i in -400_000..=400_000 {
+            let x = i as f32 * 2.5e-3; // -1000 .. 1000 rad
             let (s, c) = sin_cos(x);
             let (es, ec) = f64::from(x).sin_cos();
             worst = worst
                 .max((f64::from(s) - es).abs())
                 .max((f64::from(c) - ec).abs());
         }
-        assert!(worst < 2e-7, "worst error {worst}");
+        assert!(worst < 3e-7, "worst error {worst}");
     }
 
     #[test]

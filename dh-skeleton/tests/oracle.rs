@@ -188,3 +188,41 @@ proptest! {
         }
     }
 }
+
+/// A tree with more angles than the batched path transposes onto the stack
+/// (64) takes its fallback, which must agree too.
+#[test]
+fn batched_fallback_for_many_angles_agrees_with_fast() {
+    use dh_skeleton::{DhRow, FrameSpec, Param};
+    let n_angles = 70;
+    let frames: Vec<FrameSpec> = (0..n_angles)
+        .map(|i| {
+            let alpha = [0.0, 1.0, -0.7][i % 3];
+            let row = DhRow::revolute(i, 1.0, 0.1, Param::Const(0.01), Param::length(i % 2), alpha);
+            FrameSpec::dh(i.checked_sub(1), row)
+        })
+        .collect();
+    let tree = KinematicTree::new(frames, n_angles, 2).unwrap();
+    let n = 11;
+    let q: Vec<f32> = (0..n * n_angles)
+        .map(|i| ((i * 37) % 100) as f32 * 0.05 - 2.5)
+        .collect();
+    let l = [0.05f32, 0.03];
+    let root = Affine3A::from_translation(glam::Vec3::new(0.5, -0.2, 2.0));
+    let mut out = BatchPositions::new(tree.frame_count(), n);
+    let batch = PoseBatch {
+        angles: &q,
+        lengths: BatchLengths::Shared(&l),
+        roots: BatchRoots::Shared(root),
+    };
+    tree.fk_batch(&batch, &mut out).unwrap();
+    let mut fast = vec![Vec3A::ZERO; tree.frame_count()];
+    for p in 0..n {
+        tree.fk_fast(&q[p * n_angles..(p + 1) * n_angles], &l, &root, &mut fast)
+            .unwrap();
+        for (f, v) in fast.iter().enumerate() {
+            let b = Vec3A::from(out.point(f, p).unwrap());
+            assert!((b - *v).length() < 1e-5, "pose {p} frame {f}: {b} vs {v}");
+        }
+    }
+}
