@@ -16,11 +16,17 @@ pub struct Clip {
 
 /// Renders `max_frames` of the bundled clip with the default camera.
 pub fn clip(max_frames: usize) -> Option<Clip> {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/data/cmu_002_01.bvh");
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/data/cmu_002_01.bvh");
     let bvh = Bvh::load(&path).ok()?;
-    let cfg = RenderConfig { max_frames: Some(max_frames), ..RenderConfig::default() };
+    let cfg = RenderConfig {
+        max_frames: Some(max_frames),
+        ..RenderConfig::default()
+    };
     let scene = SyntheticScene::new(&bvh, &cfg).ok()?;
-    let frames = (0..scene.frame_count()).filter_map(|i| scene.render(i).ok().map(|f| f.depth)).collect();
+    let frames = (0..scene.frame_count())
+        .filter_map(|i| scene.render(i).ok().map(|f| f.depth))
+        .collect();
     Some(Clip { scene, frames })
 }
 
@@ -59,7 +65,11 @@ pub fn report(quick: bool) -> Option<serde_json::Value> {
     }
     let median = |v: &[f64]| posture::run::quantile(v, 0.5);
     let evals_per_frame = median(&evals);
-    let fitness_ns = if evals_per_frame > 0.0 { median(&fit) * 1e6 / evals_per_frame } else { 0.0 };
+    let fitness_ns = if evals_per_frame > 0.0 {
+        median(&fit) * 1e6 / evals_per_frame
+    } else {
+        0.0
+    };
     Some(serde_json::json!({
         "bench": "pipeline",
         "ms_per_frame_median": round(median(&total)),

@@ -85,6 +85,9 @@ pub struct TrackerParams {
     /// A tracked fit with a cost above this also gets a fresh search from a
     /// standing pose; the better of the two is kept.
     pub recover_cost: f32,
+    /// At most one such fresh search in this many frames (it costs about
+    /// ten frames' worth of evaluations).
+    pub recover_every: usize,
     /// Fewer GNG nodes than this: no person.
     pub min_nodes: usize,
     /// Assume the first frame with a person shows a T-pose (the paper's
@@ -112,6 +115,7 @@ impl Default for TrackerParams {
             velocity_damping: 0.5,
             lost_cost: 0.55,
             recover_cost: 0.3,
+            recover_every: 6,
             min_nodes: 20,
             tpose_init: true,
             seed: 0x5eed,
@@ -338,6 +342,8 @@ pub struct Tracker {
     prev: Option<[f32; FULL]>,
     prev2: Option<[f32; FULL]>,
     lost: bool,
+    /// Frames since the last fresh search.
+    since_recovery: usize,
     angle_lo: [f32; N_ANGLES],
     angle_hi: [f32; N_ANGLES],
 }
@@ -387,6 +393,7 @@ impl Tracker {
             prev: None,
             prev2: None,
             lost: false,
+            since_recovery: 0,
             angle_lo,
             angle_hi,
         };
@@ -541,9 +548,11 @@ impl Tracker {
             }
         }
         let mut fit = self.refine(ev, centre, 0, TrackStatus::Tracked, false)?;
-        if fit.cost <= self.params.recover_cost {
+        self.since_recovery = self.since_recovery.saturating_add(1);
+        if fit.cost <= self.params.recover_cost || self.since_recovery < self.params.recover_every {
             return Ok(fit);
         }
+        self.since_recovery = 0;
         // A poor fit: also search afresh from a standing pose and keep the
         // better of the two (a local search cannot leave a wrong basin).
         let saved = (self.prev, self.prev2, self.lost);
