@@ -77,3 +77,27 @@ fn six_dimensions_match_reference() {
     p.max_nodes = 50;
     check_against_reference(p, &uniform::<6>(1500, 5), 5_000);
 }
+
+/// Strong decay folds the lazy factor back into the stored errors many
+/// times (below 1e-150 every ~6,900 signals here); the errors must still
+/// equal the eager ones.
+#[test]
+fn lazy_decay_with_rescaling_matches_eager() {
+    let mut p = GngParams::toda_2016();
+    p.beta = 0.05;
+    p.utility.as_mut().unwrap().chi = 0.05;
+    p.max_nodes = 40;
+    p.lambda = 100;
+    check_against_reference(p, &ring(2000, 6), 30_000);
+}
+
+/// The paper's literal rules (ERRATA 3, 4): threshold insertion and
+/// `E_r = 0.1 (E_q + E_f)`.
+#[test]
+fn literal_paper_rules_match_reference() {
+    let mut p = GngParams::fritzke_1995();
+    p.insertion = gng::Insertion::ErrorThreshold(0.05);
+    p.lambda = 20;
+    p.new_node_error = gng::Inherit::ScaledSum(0.1);
+    check_against_reference(p, &uniform::<2>(2000, 7), 10_000);
+}
