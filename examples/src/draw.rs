@@ -66,6 +66,12 @@ impl Canvas {
         self.height
     }
 
+    /// The pixels, row-major RGB (3 bytes a pixel).
+    #[must_use]
+    pub fn rgb(&self) -> &[u8] {
+        &self.rgb
+    }
+
     /// Sets one pixel (ignored outside).
     pub fn set(&mut self, x: i64, y: i64, c: Rgb) {
         if x >= 0 && y >= 0 && (x as u32) < self.width && (y as u32) < self.height {

@@ -10,4 +10,5 @@
 pub mod cli;
 pub mod demo;
 pub mod draw;
+pub mod figures;
 pub mod render;
