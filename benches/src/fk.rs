@@ -18,7 +18,7 @@
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-use dh_skeleton::glam::{Affine3A, Vec3, Vec3A};
+use dh_skeleton::glam::{Affine3A, Vec3A};
 use dh_skeleton::nalgebra::Matrix4;
 use dh_skeleton::{
     BatchLengths, BatchPositions, BatchRoots, FrameKind, HumanModel, KinematicTree, PoseBatch,
@@ -419,7 +419,7 @@ mod tests {
                     assert!((r[c] - f64::from(k32[c])).abs() < 1e-4, "k f32 frame {f}");
                 }
                 let b = s.batch_out.point(f, p).unwrap();
-                assert!((b - Vec3::from(s.fast_out[f])).length() < 1e-5);
+                assert!((b - dh_skeleton::glam::Vec3::from(s.fast_out[f])).length() < 1e-5);
             }
         }
     }
