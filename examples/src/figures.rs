@@ -16,13 +16,14 @@ use std::sync::{Once, OnceLock};
 use ab_glyph::{point, Font, FontRef, PxScale, ScaleFont};
 
 use glam::Vec3;
-use gng::Gng3;
+use gng::{Gng3, NodeId, Snapshot};
 use plotters::prelude::*;
 use posture::eval::Accuracy;
-use posture::synth::{Bvh, RenderConfig};
+use posture::synth::{Bvh, RenderConfig, SyntheticScene};
 use posture::{
-    estimate_floor_seeded, DepthImage, FloorParams, Foreground, ForegroundParams, Intrinsics,
-    JointSet, Plane, RunningBackground, Skeleton,
+    estimate_floor_seeded, BackgroundModel, DepthImage, FloorParams, Foreground,
+    ForegroundExtractor, ForegroundParams, Intrinsics, JointSet, Plane, RunningBackground,
+    Skeleton,
 };
 
 use crate::draw::{Canvas, Rgb};
@@ -578,4 +579,99 @@ pub fn frame_mpjpe(estimate: Option<&Skeleton>, truth: &JointSet) -> Option<f64>
     estimate?;
     acc.add(estimate, truth);
     acc.mpjpe()
+}
+
+/// Depth frames of one recording with what the foreground extraction
+/// needs, real or rendered.
+#[derive(Debug, Clone)]
+pub struct Clip {
+    /// What the frames are (for titles).
+    pub source: String,
+    /// The camera.
+    pub intrinsics: Intrinsics,
+    /// The frames, in order.
+    pub frames: Vec<DepthImage>,
+    /// The frame number to print for each frame.
+    pub numbers: Vec<u64>,
+    /// Ground-truth joints per frame (rendered clips).
+    pub truth: Option<Vec<JointSet>>,
+    /// The background model.
+    pub background: BackgroundModel,
+    /// The floor, when known.
+    pub floor: Option<Plane>,
+    /// Leading frames that are the rendered T-pose and its blend (0 for real
+    /// recordings).
+    pub tpose_frames: usize,
+}
+
+impl Clip {
+    /// The first `count` frames (all when `None`) of `bvh` rendered with
+    /// `cfg`.
+    pub fn rendered(
+        bvh: &Bvh,
+        cfg: &RenderConfig,
+        count: Option<usize>,
+        source: &str,
+    ) -> Result<Self, posture::Error> {
+        let scene = SyntheticScene::new(bvh, cfg)?;
+        let n = count.map_or(scene.frame_count(), |c| c.min(scene.frame_count()));
+        let mut frames = Vec::with_capacity(n);
+        let mut truth = Vec::with_capacity(n);
+        for i in 0..n {
+            let f = scene.render(i)?;
+            frames.push(f.depth);
+            truth.push(f.joints);
+        }
+        Ok(Clip {
+            source: source.to_string(),
+            intrinsics: scene.intrinsics(),
+            frames,
+            numbers: (0..n as u64).collect(),
+            truth: Some(truth),
+            background: BackgroundModel::Image(scene.background()),
+            floor: Some(scene.floor_plane()),
+            tpose_frames: scene.tpose_frames().min(n),
+        })
+    }
+
+    /// The UR Fall recording as a clip (no ground truth).
+    #[must_use]
+    pub fn from_ur_fall(ur: &UrFall) -> Self {
+        Clip {
+            source: "UR Fall fall-01 (real Kinect v1, 640x480)".to_string(),
+            intrinsics: ur.intrinsics,
+            frames: ur.frames.iter().map(|f| f.1.clone()).collect(),
+            numbers: ur.frames.iter().map(|f| f.0).collect(),
+            truth: None,
+            background: BackgroundModel::Running(ur.background.clone()),
+            floor: ur.floor,
+            tpose_frames: 0,
+        }
+    }
+
+    /// A foreground extractor for this clip (default parameters).
+    pub fn extractor(&self) -> Result<ForegroundExtractor, posture::Error> {
+        ForegroundExtractor::new(
+            ForegroundParams::default(),
+            self.intrinsics,
+            self.background.clone(),
+        )
+    }
+}
+
+/// Draws a GNG snapshot projected with `k`: edges, then nodes.
+pub fn draw_snapshot(c: &mut Canvas, k: &Intrinsics, s: &Snapshot<3>, edge: Rgb, node: Rgb) {
+    let pos: std::collections::HashMap<NodeId, Vec3> = s
+        .nodes
+        .iter()
+        .map(|n| (n.id, Vec3::from(n.position)))
+        .collect();
+    for e in &s.edges {
+        if let (Some(&a), Some(&b)) = (pos.get(&e.a), pos.get(&e.b)) {
+            c.line3(k, a, b, 1.0, edge);
+        }
+    }
+    for n in &s.nodes {
+        c.point3(k, Vec3::from(n.position), 1.8, node);
+    }
 }
