@@ -28,6 +28,8 @@ pub(crate) struct Space<'a> {
     pub(crate) lower: &'a [f64],
     pub(crate) upper: &'a [f64],
     pub(crate) vmax: &'a [f64],
+    /// `-vmax`, stored so the kernel needs no sign flip.
+    pub(crate) vmin: &'a [f64],
 }
 
 /// Eqs. 20-21 for one dimension: the velocity update with inertia, the
@@ -45,12 +47,13 @@ fn step_dim<const REFLECT: bool>(
     lo: f64,
     hi: f64,
     vmax: f64,
+    vmin: f64,
 ) -> (f64, f64) {
     let (r1, r2) = (unit_low(word), unit_high(word));
     // eq. 20 with inertia (Shi & Eberhart 1998)
     let mut v = k.w * v + k.c1 * r1 * (p - x) + k.c2 * r2 * (g - x);
     v = if v > vmax { vmax } else { v };
-    v = if v < -vmax { -vmax } else { v };
+    v = if v < vmin { vmin } else { v };
     // eq. 21
     let nx = x + v;
     if REFLECT {
@@ -84,17 +87,17 @@ fn step_particle<const REFLECT: bool>(
 ) {
     let d = x.len();
     let (v, p, g) = (&mut v[..d], &p[..d], &g[..d]);
-    let (lower, upper, vmax) = (&s.lower[..d], &s.upper[..d], &s.vmax[..d]);
+    let (lower, upper, vmax, vmin) = (&s.lower[..d], &s.upper[..d], &s.vmax[..d], &s.vmin[..d]);
     let full = d - d % LANES;
     let mut c = 0;
     while c < full {
         let words = stream.next();
         let e = c + LANES;
         let (x, v, p, g) = (&mut x[c..e], &mut v[c..e], &p[c..e], &g[c..e]);
-        let (lower, upper, vmax) = (&lower[c..e], &upper[c..e], &vmax[c..e]);
+        let (lower, upper, vmax, vmin) = (&lower[c..e], &upper[c..e], &vmax[c..e], &vmin[c..e]);
         for l in 0..LANES {
             let (nx, nv) = step_dim::<REFLECT>(
-                k, x[l], v[l], p[l], g[l], words[l], lower[l], upper[l], vmax[l],
+                k, x[l], v[l], p[l], g[l], words[l], lower[l], upper[l], vmax[l], vmin[l],
             );
             x[l] = nx;
             v[l] = nv;
@@ -114,6 +117,7 @@ fn step_particle<const REFLECT: bool>(
                 lower[j],
                 upper[j],
                 vmax[j],
+                vmin[j],
             );
             x[j] = nx;
             v[j] = nv;
@@ -224,6 +228,7 @@ mod tests {
             lower: &[0.0, 0.0],
             upper: &[1.0, 1.0],
             vmax: &[0.5, 0.5],
+            vmin: &[-0.5, -0.5],
         };
         let (p, g, r) = ([0.0; 2], [0.0; 2], &mut stream());
         for kernel in kernels() {
@@ -246,6 +251,7 @@ mod tests {
             lower: &[-5.0],
             upper: &[5.0],
             vmax: &[2.0],
+            vmin: &[-2.0],
         };
         for kernel in kernels() {
             let (mut x, mut v) = ([0.0], [10.0]);
@@ -276,10 +282,12 @@ mod tests {
         let lower: Vec<f64> = (0..d).map(|j| -1.0 - j as f64).collect();
         let upper: Vec<f64> = (0..d).map(|j| 1.0 + 0.5 * j as f64).collect();
         let vmax: Vec<f64> = (0..d).map(|j| 0.3 + 0.1 * j as f64).collect();
+        let vmin: Vec<f64> = vmax.iter().map(|v| -v).collect();
         let s = Space {
             lower: &lower,
             upper: &upper,
             vmax: &vmax,
+            vmin: &vmin,
         };
         let k = Coefficients {
             w: 0.7298,

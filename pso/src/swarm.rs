@@ -102,10 +102,12 @@ where
 {
     init.validate(bounds)?;
     let vmax = resolve_vmax(&params.velocity_limit, bounds)?;
+    let vmin: Vec<f64> = vmax.iter().map(|v| -v).collect();
     let space = Space {
         lower: bounds.lower(),
         upper: bounds.upper(),
         vmax: &vmax,
+        vmin: &vmin,
     };
     let n = params.particles;
     let d = bounds.dim();
