@@ -25,8 +25,9 @@ pub struct FallParams {
     /// Downward speed below which a descent that has not reached the floor
     /// counts as ended (default 0.3 m/s).
     pub stop_speed: f32,
-    /// The onset is the last frame with the top within this of its highest
-    /// before the descent (default 0.05 m, above depth noise at 4 m).
+    /// The onset is the last frame with the top within this of its level
+    /// before the descent, the median over the preceding
+    /// `max_fall_duration_s` (default 0.05 m, above depth noise at 4 m).
     pub onset_tolerance: f32,
     /// Longest time from onset to reaching the floor (default 1.5 s; falls
     /// from standing reach the floor in 0.5–1 s).

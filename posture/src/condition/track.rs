@@ -142,7 +142,7 @@ impl Track {
         }
         if let Phase::Idle = self.phase {
             if self.armed && speed.is_some_and(|v| v >= p.fall_speed) {
-                let (onset, onset_top) = self.find_onset(s.frame, n.max_fall, p.onset_tolerance);
+                let (onset, onset_top) = self.find_onset(s.frame, n, p.onset_tolerance);
                 self.phase = Phase::Descending {
                     onset,
                     onset_top,
@@ -269,13 +269,19 @@ impl Track {
 
     /// The onset of the descent that triggered at `frame`: among the samples
     /// of the last `max_fall` frames, smoothed by a centred median of 5, the
-    /// latest one within `tolerance` of their highest. Returns it and its
-    /// smoothed top.
-    fn find_onset(&self, frame: usize, max_fall: usize, tolerance: f32) -> (usize, f32) {
+    /// latest one within `tolerance` of the level before the descent. That
+    /// level is the median of the smoothed tops of the samples before the
+    /// speed window that triggered (all of them when there are none): the
+    /// highest top would be biased up by the noise (a tracked head jitters by
+    /// 2–3 cm, so its highest of 45 frames sits about the tolerance above
+    /// its level, and the onset slid back to the last upward jitter), and
+    /// the median ignores the part of the descent already in the window.
+    /// Returns the onset frame and its smoothed top.
+    fn find_onset(&self, frame: usize, n: &FrameCounts, tolerance: f32) -> (usize, f32) {
         let recent: Vec<Sample> = self
             .samples
             .iter()
-            .filter(|s| s.frame + max_fall >= frame)
+            .filter(|s| s.frame + n.max_fall >= frame)
             .copied()
             .collect();
         let smooth: Vec<f32> = (0..recent.len())
@@ -287,10 +293,20 @@ impl Track {
                 w[w.len() / 2]
             })
             .collect();
-        let highest = smooth.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+        let mut before: Vec<f32> = recent
+            .iter()
+            .zip(&smooth)
+            .filter(|(s, _)| s.frame + n.velocity_window <= frame)
+            .map(|(_, h)| *h)
+            .collect();
+        if before.is_empty() {
+            before.clone_from(&smooth);
+        }
+        before.sort_by(f32::total_cmp);
+        let level = before.get(before.len() / 2).copied().unwrap_or(f32::NAN);
         let i = smooth
             .iter()
-            .rposition(|h| *h >= highest - tolerance)
+            .rposition(|h| *h >= level - tolerance)
             .unwrap_or(0);
         (
             recent.get(i).map_or(frame, |s| s.frame),
@@ -345,8 +361,39 @@ mod tests {
     fn onset_is_the_last_frame_near_the_top() {
         let mut tops: Vec<(usize, f32)> = (0..20).map(|f| (f, 1.75)).collect();
         tops.extend((20..30).map(|f| (f, 1.75 - 0.08 * (f - 19) as f32)));
-        let (onset, top) = track_with(&tops).find_onset(29, 45, 0.05);
+        let n = FrameCounts {
+            velocity_window: 6,
+            max_fall: 45,
+            confirm: 9,
+            lost: 15,
+            history: 56,
+        };
+        let (onset, top) = track_with(&tops).find_onset(29, &n, 0.05);
         assert_eq!(onset, 19);
         assert!((top - 1.75).abs() < 1e-6);
+    }
+
+    #[test]
+    fn onset_ignores_an_earlier_high_stretch() {
+        // a tracked head at 1.65 m +- 1 cm, 6 cm higher for frames 20-24 (a
+        // bob of the walk), falling from frame 36 at 6 cm a frame
+        let jitter = [0.01, -0.01, 0.0, 0.005, -0.005];
+        let mut tops: Vec<(usize, f32)> = (0..36)
+            .map(|f| {
+                let high = if (20..=24).contains(&f) { 0.06 } else { 0.0 };
+                (f, 1.65 + high + jitter[f % 5])
+            })
+            .collect();
+        tops.extend((36..44).map(|f| (f, 1.65 - 0.06 * (f - 35) as f32)));
+        let n = FrameCounts {
+            velocity_window: 6,
+            max_fall: 45,
+            confirm: 9,
+            lost: 15,
+            history: 56,
+        };
+        let (onset, top) = track_with(&tops).find_onset(43, &n, 0.05);
+        assert!((34..=36).contains(&onset), "onset {onset}");
+        assert!((top - 1.65).abs() < 0.02, "{top}");
     }
 }
