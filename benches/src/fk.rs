@@ -12,8 +12,10 @@
 //!
 //! Every path computes all 32 frame origins of the model (16 joints, rib
 //! points, intermediate frames). Inputs are [`POSES`] seeded random poses
-//! inside the anatomical limits, cycled through. Times are the median of
-//! rounds of a simple `Instant` loop with `black_box`.
+//! inside the anatomical limits, cycled through. Times come from a simple
+//! `Instant` loop with `black_box`: the 5th percentile of ~0.5 ms rounds
+//! (see `time_ns`), so that other processes on a shared machine count as
+//! little as possible.
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -346,28 +348,31 @@ impl Setup {
     }
 }
 
-/// Median nanoseconds per call of `f`, over rounds filling `budget`.
+/// Nanoseconds per call of `f`: the 5th percentile over short rounds
+/// (about 0.5 ms each) filling `budget`. On a shared machine most rounds
+/// are preempted at some point; the low percentile is the speed of an
+/// uncontended core, and the same for every path in the run.
 fn time_ns(budget: Duration, mut f: impl FnMut(usize)) -> f64 {
-    const ROUNDS: usize = 11;
-    // calibrate: calls per round so that a round takes ~budget / ROUNDS
+    const ROUND: Duration = Duration::from_micros(500);
+    // warm up and calibrate the calls per round
     let start = Instant::now();
     let mut calls = 0usize;
-    while start.elapsed() < budget / (4 * ROUNDS as u32) || calls < 4 {
+    while start.elapsed() < ROUND * 4 {
         f(calls);
         calls += 1;
     }
-    let per_round = (calls * 4).max(1);
-    let mut means: Vec<f64> = (0..ROUNDS)
-        .map(|_| {
-            let t = Instant::now();
-            for i in 0..per_round {
-                f(i);
-            }
-            t.elapsed().as_nanos() as f64 / per_round as f64
-        })
-        .collect();
+    let per_round = (calls / 4).max(1);
+    let mut means = Vec::new();
+    let start = Instant::now();
+    while start.elapsed() < budget || means.len() < 20 {
+        let t = Instant::now();
+        for i in 0..per_round {
+            f(i);
+        }
+        means.push(t.elapsed().as_nanos() as f64 / per_round as f64);
+    }
     means.sort_by(f64::total_cmp);
-    means[ROUNDS / 2]
+    means[means.len() / 20]
 }
 
 /// Measures and returns the report's JSON line; `quick` keeps it under a
