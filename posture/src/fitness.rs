@@ -87,7 +87,7 @@ impl Default for FitnessParams {
     fn default() -> Self {
         FitnessParams {
             form: FitnessForm::Surface,
-            weighting: NodeWeighting::Uniform,
+            weighting: NodeWeighting::InverseDegree,
             sigma: 0.04,
             cutoff: 0.12,
             tau: 1.5,
