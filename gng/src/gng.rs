@@ -476,12 +476,12 @@ impl<const D: usize> Gng<D> {
         if n <= 2 {
             return;
         }
-        let l = scan::argmin(&self.graph.utility);
         let e_max = scan::max(&self.graph.error) * self.err_scale;
-        let u_l = self.graph.utility[l] * self.util_scale;
+        let u_l = scan::min(&self.graph.utility) * self.util_scale;
         if e_max <= k * u_l {
             return;
         }
+        let l = scan::argmin(&self.graph.utility);
         let l = l as u32;
         let alone = self.graph.adj[l as usize]
             .iter()

@@ -98,8 +98,8 @@ pub enum Search {
     /// with the network (Fišer, Faigl & Kulich 2013, "growing uniform
     /// grid").
     Grid {
-        /// Target mean number of nodes per grid cell (> 0); the grid is
-        /// rebuilt finer when the network outgrows it.
+        /// Target mean number of nodes per *occupied* grid cell (> 0); the
+        /// grid is rebuilt finer when the network outgrows it.
         nodes_per_cell: f32,
     },
     /// Linear scan below `grid_from` nodes, grid from there on.
@@ -112,10 +112,12 @@ pub enum Search {
 }
 
 impl Search {
-    /// The default: linear scan for small networks, grid from 96 nodes.
+    /// The default: linear scan for small networks, grid from 96 nodes
+    /// with about 3 nodes per occupied cell (the fastest settings measured
+    /// on `bench/human20k.txt`, see `benches/BENCHMARKS.md`).
     pub const AUTO: Search = Search::Auto {
         grid_from: 96,
-        nodes_per_cell: 2.0,
+        nodes_per_cell: 3.0,
     };
 }
 

@@ -439,28 +439,21 @@ impl<const D: usize> Grid<D> {
                 let g = if gap > su { (gap - su) * sw } else { 0.0 };
                 g * g
             };
-            let has_lo = c > 0;
-            let has_hi = c < self.max[j];
-            if has_lo {
-                lo1[j] = sq(f);
-            }
-            if has_hi {
-                hi1[j] = sq(1.0 - f);
-            }
+            // computed unconditionally, then selected (no branches on `f`)
+            let (lo, hi) = (sq(f), sq(1.0 - f));
+            let (out_up, out_down) = (sq(2.0 - f), sq(1.0 + f));
+            let max = self.max[j];
+            lo1[j] = if c > 0 { lo } else { f32::INFINITY };
+            hi1[j] = if c < max { hi } else { f32::INFINITY };
+            let up = f >= 0.5;
+            near[j] = if up { hi1[j] } else { lo1[j] };
+            far[j] = if up { lo1[j] } else { hi1[j] };
+            let outer_ok = if up { c + 2 <= max } else { c >= 2 };
+            let ou = if up { out_up } else { out_down };
+            outer[j] = if outer_ok { ou } else { f32::INFINITY };
+            let st = self.stride[j] as isize;
+            o[j] = if up { st } else { -st };
             c0[j] = c as usize;
-            if f >= 0.5 {
-                (near[j], far[j]) = (hi1[j], lo1[j]);
-                o[j] = self.stride[j] as isize;
-                if c + 2 <= self.max[j] {
-                    outer[j] = sq(2.0 - f);
-                }
-            } else {
-                (near[j], far[j]) = (lo1[j], hi1[j]);
-                o[j] = -(self.stride[j] as isize);
-                if c >= 2 {
-                    outer[j] = sq(1.0 + f);
-                }
-            }
         }
         let flat0 = c0[0] + self.stride[1] * c0[1] + self.stride[2] * c0[2];
         // Shell 0, then the 2x2x2 block of cells toward the corner of the
