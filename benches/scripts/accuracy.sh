@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Renders a set of CMU clips with varied bodies and cameras at 320x240 and
+# scores `posture evaluate` on each (after the 30-frame T-pose prefix).
+# Usage: benches/scripts/accuracy.sh [out-dir]   (needs ../shared/data/cmu-mocap)
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+data="${POSTURE_DATA_DIR:-$(cd .. && pwd)/shared/data}/cmu-mocap"
+out="${1:-target/accuracy}"
+rm -rf "$out"; mkdir -p "$out"
+cargo build --release -q -p posture-examples --bin posture
+bin="${CARGO_TARGET_DIR:-target}/release/posture"
+# name | clip | render options
+sets=(
+  "walk-02_01|$data/002_01.bvh|--distance 4.5 --yaw -30"
+  "walk-07_01|$data/007_01.bvh|--distance 5 --yaw 20 --body-scale 0.92 --camera-height 1.4 --pitch 10"
+  "bend-02_06|$data/002_06.bvh|--distance 3 --body-scale 1.05 --frames 200"
+  "walk-07_12|$data/007_12.bvh|--distance 4.5 --yaw 30 --body-scale 0.9 --camera-height 0.8 --seed 4"
+)
+for s in "${sets[@]}"; do
+  IFS='|' read -r name clip opts <<<"$s"
+  # shellcheck disable=SC2086
+  "$bin" render "$clip" --out "$out/$name" $opts > /dev/null
+  printf '%s %s\n' "$name" "$("$bin" evaluate "$out/$name" --skip 30 --quiet)"
+done
