@@ -19,6 +19,43 @@ pub(crate) const OUT: u32 = u32::MAX;
 pub(crate) struct Components {
     labels: Vec<u32>,
     stack: Vec<u32>,
+    stats: Vec<Stats>,
+}
+
+/// Extent of one component: metric area, image box and depth range.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Stats {
+    /// Metric area, square metres.
+    pub area: f32,
+    /// Image box, pixels.
+    pub u_min: usize,
+    pub u_max: usize,
+    pub v_min: usize,
+    pub v_max: usize,
+    /// Depth range, metres.
+    pub z_min: f32,
+    pub z_max: f32,
+}
+
+impl Stats {
+    /// The gap between two components' boxes in metres (0 when they
+    /// overlap), the image gap taken at the nearer of the two depths.
+    pub fn gap(&self, other: &Stats, f: f32) -> f32 {
+        let du = self
+            .u_min
+            .saturating_sub(other.u_max)
+            .max(other.u_min.saturating_sub(self.u_max)) as f32;
+        let dv = self
+            .v_min
+            .saturating_sub(other.v_max)
+            .max(other.v_min.saturating_sub(self.v_max)) as f32;
+        let dz = (self.z_min - other.z_max)
+            .max(other.z_min - self.z_max)
+            .max(0.0);
+        let z = self.z_min.min(other.z_min);
+        let lateral = du.hypot(dv) * z / f;
+        lateral.hypot(dz)
+    }
 }
 
 /// The result of [`Components::largest`].
@@ -53,6 +90,7 @@ impl Components {
         self.stack.reserve(n);
         let mut best: Option<Largest> = None;
         let mut next = 0u32;
+        self.stats.clear();
         for start in 0..n {
             if self.labels[start] != 0 {
                 continue;
@@ -61,10 +99,28 @@ impl Components {
             self.labels[start] = next;
             self.stack.push(start as u32);
             let mut area = 0.0f32;
+            let mut st = Stats {
+                area: 0.0,
+                u_min: usize::MAX,
+                u_max: 0,
+                v_min: usize::MAX,
+                v_max: 0,
+                z_min: f32::MAX,
+                z_max: 0.0,
+            };
             while let Some(i) = self.stack.pop() {
                 let i = i as usize;
                 let zi = z[i];
                 area += zi * zi;
+                {
+                    let (u, v) = (i % width, i / width);
+                    st.u_min = st.u_min.min(u);
+                    st.u_max = st.u_max.max(u);
+                    st.v_min = st.v_min.min(v);
+                    st.v_max = st.v_max.max(v);
+                    st.z_min = st.z_min.min(zi);
+                    st.z_max = st.z_max.max(zi);
+                }
                 // the stack holds indices; u and v come from one division
                 // only at the image border, the interior uses fixed offsets
                 let (u, v) = (i % width, i / width);
@@ -83,6 +139,8 @@ impl Components {
                 }
             }
             let area = area * pixel_area;
+            st.area = area;
+            self.stats.push(st);
             if best.is_none_or(|b| area > b.area) {
                 best = Some(Largest { label: next, area });
             }
@@ -98,6 +156,11 @@ impl Components {
             self.labels[j] = label;
             self.stack.push(j as u32);
         }
+    }
+
+    /// Extent of each component of the last call, indexed by label - 1.
+    pub fn stats(&self) -> &[Stats] {
+        &self.stats
     }
 
     /// The label image of the last call (labels from 1; [`OUT`] = not in the

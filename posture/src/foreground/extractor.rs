@@ -83,6 +83,8 @@ pub struct ForegroundExtractor {
     filtered: Vec<bool>,
     scratch: Vec<u8>,
     components: Components,
+    /// Which components are kept (by label - 1).
+    keep: Vec<bool>,
 }
 
 impl ForegroundExtractor {
@@ -146,6 +148,7 @@ impl ForegroundExtractor {
             filtered: vec![false; n],
             scratch: Vec::with_capacity(n + intrinsics.width as usize),
             components: Components::default(),
+            keep: Vec::new(),
         })
     }
 
@@ -260,13 +263,32 @@ impl ForegroundExtractor {
         out.pixels.clear();
         out.area = 0.0;
         if let Some(best) = best.filter(|b| b.area >= p.min_component_area) {
-            out.area = best.area;
+            // Parts of the person cut off by a depth step or a line of
+            // missing pixels (an arm in front of the trunk, a shadow at an
+            // edge) join it when they are near and smaller than it.
+            let stats = self.components.stats();
+            let main = stats[best.label as usize - 1];
+            let f = self.intrinsics.fx as f32;
+            self.keep.clear();
+            self.keep.extend(stats.iter().enumerate().map(|(k, s)| {
+                k + 1 == best.label as usize
+                    || (s.area >= p.min_part_area
+                        && s.area < main.area
+                        && s.gap(&main, f) <= p.attach_distance)
+            }));
+            out.area = stats
+                .iter()
+                .zip(&self.keep)
+                .filter(|(_, &k)| k)
+                .map(|(s, _)| s.area)
+                .sum();
+            let keep = &self.keep;
             let labels = self.components.labels();
             for v in 0..h {
                 let ry = self.ray_y[v];
                 for u in 0..w {
                     let i = v * w + u;
-                    if labels[i] == best.label {
+                    if labels[i] != super::components::OUT && keep[labels[i] as usize - 1] {
                         let z = self.z[i];
                         out.mask[i] = true;
                         out.points.push(Vec3::new(self.ray_x[u] * z, ry * z, z));

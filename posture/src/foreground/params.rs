@@ -43,6 +43,14 @@ pub struct ForegroundParams {
     /// large; otherwise the foreground is empty (nobody there). Default
     /// 0.05 m^2 (a person seen from the front is about 0.5-0.7 m^2).
     pub min_component_area: f32,
+    /// A smaller component at most this far (metres, between bounding
+    /// boxes) from the person joins it: a part cut off by a depth step or a
+    /// line of missing pixels (default 0.10 m; 0 keeps the largest
+    /// component alone).
+    pub attach_distance: f32,
+    /// The smallest part that may join (square metres, default 0.002: about
+    /// a hand).
+    pub min_part_area: f32,
     /// Running background built from the sequence: the number of frames
     /// sampled, evenly spaced over the sequence. Default 32.
     pub learn_frames: usize,
@@ -75,6 +83,8 @@ impl Default for ForegroundParams {
             continuity_min: 0.08,
             continuity_quadratic: 0.01,
             min_component_area: 0.05,
+            attach_distance: 0.10,
+            min_part_area: 0.002,
             learn_frames: 32,
             learn_support: 2,
             update_rate: 0.05,
@@ -99,6 +109,8 @@ impl ForegroundParams {
             ("continuity_min", self.continuity_min),
             ("continuity_quadratic", self.continuity_quadratic),
             ("min_component_area", self.min_component_area),
+            ("attach_distance", self.attach_distance),
+            ("min_part_area", self.min_part_area),
         ] {
             if !v.is_finite() || v < 0.0 {
                 return Err(bad(
