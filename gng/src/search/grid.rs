@@ -16,7 +16,7 @@
 //! is rebuilt.
 //!
 //! Layout: per cell a count, and the first `K` node indices inline in one
-//! flat array (one 32-byte run per cell); further entries spill into a
+//! flat array (one 16-byte run per cell); further entries spill into a
 //! per-cell vector. Positions are read from the network's own array.
 //!
 //! Lazy binning: a node is re-binned only once it has drifted (summed
@@ -36,6 +36,16 @@ const G: usize = 3;
 
 /// Flag bit of `Grid::home`: the node lies off the grid's box.
 const OUTSIDE: u32 = 1 << 31;
+
+/// `min` without NaN handling (no NaN reaches the search).
+#[inline(always)]
+fn fmin(a: f32, b: f32) -> f32 {
+    if b < a {
+        b
+    } else {
+        a
+    }
+}
 
 /// How far (in cell edges) a node may drift before it is re-binned.
 const DRIFT: f32 = 0.03;
@@ -123,12 +133,8 @@ pub(crate) struct Grid<const D: usize> {
 }
 
 impl<const D: usize> Grid<D> {
-    /// Entries kept inline per cell (one 64-byte run for `D = 3`).
-    const K: usize = if 64 / (4 * D + 4) > 0 {
-        64 / (4 * D + 4)
-    } else {
-        1
-    };
+    /// Node indices kept inline per cell.
+    const K: usize = 4;
 
     /// Builds a grid over the given node positions.
     pub fn build(pos: &[[f32; D]], nodes_per_cell: f32) -> Self {
@@ -264,7 +270,7 @@ impl<const D: usize> Grid<D> {
             // truncation is floor for t >= 0; t < 0 clamps to cell 0
             let k = t as i32;
             out |= (t < 0.0) | (k > self.max[j]);
-            c[j] = k.clamp(0, self.max[j]) as usize;
+            c[j] = k.max(0).min(self.max[j]) as usize;
         }
         let flat = c[0] + self.stride[1] * c[1] + self.stride[2] * c[2];
         (flat, c, out)
@@ -389,7 +395,8 @@ impl<const D: usize> Grid<D> {
     ) {
         let n = self.count[cell] as usize;
         let base = cell * Self::K;
-        for &e in &self.inline[base..base + n.min(Self::K)] {
+        let inline = &self.inline[base..base + Self::K];
+        for &e in &inline[..n.min(Self::K)] {
             best.offer(dist_sq(v, &pos[e as usize], w), e);
         }
         if n > Self::K {
@@ -432,7 +439,7 @@ impl<const D: usize> Grid<D> {
         let mut o = [0isize; G];
         for j in 0..self.g {
             let t = (v[j] - self.origin[j]) * self.inv;
-            let c = (t as i32).clamp(0, self.max[j]);
+            let c = (t as i32).max(0).min(self.max[j]);
             let f = t - c as f32;
             let sw = self.cell * w[j];
             let sq = |gap: f32| {
@@ -480,7 +487,7 @@ impl<const D: usize> Grid<D> {
         }
         let mut bound = f32::INFINITY;
         for j in 0..self.g {
-            bound = bound.min(far[j]).min(outer[j]);
+            bound = fmin(fmin(bound, far[j]), outer[j]);
         }
         if bound == f32::INFINITY || best.d2() < bound * MARGIN {
             return best.finish();
