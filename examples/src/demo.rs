@@ -18,10 +18,16 @@ pub const BUNDLED_CLIP: &str = include_str!("../data/cmu_002_01.bvh");
 pub fn run(out: &Path, seed: u64) -> Result<(), CliError> {
     let seq_dir = out.join("demo-sequence");
     let bvh = Bvh::parse(BUNDLED_CLIP)?;
-    let cfg = RenderConfig {
+    // The walk covers about 4 m: from 4.5 m away and 30 degrees to the
+    // subject's right most of it stays in view.
+    let mut cfg = RenderConfig {
         seed,
         ..RenderConfig::default()
     };
+    cfg.camera.distance = 4.5;
+    cfg.camera.yaw_deg = -30.0;
+    // the subject walks out of the picture after about 84 frames
+    cfg.max_frames = Some(84);
     eprintln!(
         "rendering the bundled CMU clip 02_01 (walk) to {} ...",
         seq_dir.display()
