@@ -11,6 +11,11 @@
 //! the hole, several removals highest index first) and breaks ties the same
 //! way (smaller distance or larger error, then smaller index).
 //!
+//! Lazy and eager decay round differently, so two errors that are equal
+//! in exact arithmetic (e.g. copies of `E_q` decayed in another order, or
+//! nodes that never move) may compare the other way here; on generic
+//! inputs the two implementations give the same graph.
+//!
 //! [`Gng`]: crate::Gng
 
 use crate::gng::{accumulate, check_points, check_signal, inherit};

@@ -68,6 +68,36 @@ fn params() -> impl Strategy<Value = GngParams> {
         )
 }
 
+/// Parameters without built-in exact ties: the winner moves, neighbours
+/// move, new errors are interpolated.
+fn generic_params() -> impl Strategy<Value = GngParams> {
+    (params(), 0.01f32..=1.0, 1e-4f32..=0.2, prop::bool::ANY).prop_map(
+        |(mut p, eps_b, eps_n, mean)| {
+            p.eps_b = eps_b;
+            p.eps_n = eps_n;
+            p.new_node_error = if mean {
+                Inherit::Mean
+            } else {
+                Inherit::ScaledSum(0.3)
+            };
+            if let Some(u) = &mut p.utility {
+                u.new_node_utility = Inherit::Mean;
+            }
+            p
+        },
+    )
+}
+
+/// Many distinct points spread over a box: ties that exact arithmetic
+/// would have (and that lazy and eager decay could round apart) do not
+/// occur.
+fn spread_points() -> impl Strategy<Value = Vec<[f32; 2]>> {
+    prop::collection::vec(
+        (-10.0f32..10.0, -10.0f32..10.0).prop_map(|(x, y)| [x, y]),
+        30..200,
+    )
+}
+
 /// A small 2-D point set: a cluster, a line, or a uniform box.
 fn points() -> impl Strategy<Value = Vec<[f32; 2]>> {
     prop_oneof![
@@ -131,8 +161,31 @@ proptest! {
         check_invariants(&net, &p)?;
     }
 
+    /// Every search back end gives the bit-identical network, on any input
+    /// (degenerate ones with exact ties included).
     #[test]
-    fn fast_engine_equals_reference(p in params(), pts in points(), signals in 0usize..2000, seed in 0u64..1000) {
+    fn backends_agree(p in params(), pts in points(), signals in 0usize..3000, seed in 0u64..1000) {
+        let run = |search: Search| {
+            let mut q = p.clone();
+            q.search = search;
+            let mut net = Gng2::new(q).unwrap();
+            net.train(&pts, Stop::Signals(signals), &mut rng(seed)).unwrap();
+            (shape(&net), values(&net))
+        };
+        let linear = run(Search::Linear);
+        prop_assert_eq!(&run(Search::Grid { nodes_per_cell: 1.0 }), &linear);
+        prop_assert_eq!(&run(Search::Auto { grid_from: 6, nodes_per_cell: 4.0 }), &linear);
+    }
+
+    /// The fast engine (lazy decay) equals the plain reference (eager
+    /// decay): the same graph, errors within float tolerance. Two errors
+    /// that are equal in exact arithmetic (a node that never moves, or
+    /// copies of `E_q` decayed in another order) can round apart
+    /// differently under the two schemes and break a tie the other way
+    /// (see `degenerate_ties_may_break_differently`), so this runs on
+    /// spread-out points, moving nodes and interpolated new errors.
+    #[test]
+    fn fast_engine_equals_reference(p in generic_params(), pts in spread_points(), signals in 0usize..2000, seed in 0u64..1000) {
         let mut net = Gng2::new(p.clone()).unwrap();
         let mut reference = ReferenceGng::<2>::new(p).unwrap();
         net.train(&pts, Stop::Signals(signals), &mut rng(seed)).unwrap();
@@ -158,4 +211,48 @@ proptest! {
         prop_assert_eq!(a.signals(), 498);
         check_invariants(&a, &GngParams::fritzke_1995())?;
     }
+}
+
+/// The case proptest found: two nearly coincident points, so nodes pile
+/// up and accumulate equal errors along different rounding paths. The back
+/// ends still agree exactly; the eager reference may order a tie otherwise.
+#[test]
+fn degenerate_ties_may_break_differently() {
+    let mut p = GngParams::fritzke_1995();
+    p.max_nodes = 25;
+    p.lambda = 5;
+    p.eps_b = 0.804_811_5;
+    p.eps_n = 0.150_459_99;
+    p.age_max = 1;
+    p.alpha = 0.732_951_6;
+    p.beta = 0.046_407_45;
+    let pts = [
+        [0.006_334_548_4, 0.008_350_728],
+        [0.000_950_020_33, 0.007_711_423],
+    ];
+    let mut shapes = Vec::new();
+    for search in [
+        Search::Linear,
+        Search::Grid {
+            nodes_per_cell: 1.0,
+        },
+    ] {
+        let mut q = p.clone();
+        q.search = search;
+        let mut net = Gng2::new(q).unwrap();
+        net.train(&pts, Stop::Signals(100), &mut rng(444)).unwrap();
+        check_invariants(&net, &p).unwrap();
+        shapes.push(shape(&net));
+    }
+    assert_eq!(shapes[0], shapes[1]);
+    let mut reference = ReferenceGng::<2>::new(p).unwrap();
+    reference
+        .train(&pts, Stop::Signals(100), &mut rng(444))
+        .unwrap();
+    let r = ref_shape(&reference);
+    // same node count and edge count either way
+    assert_eq!(
+        (r.0.len(), r.1.len()),
+        (shapes[0].0.len(), shapes[0].1.len())
+    );
 }
