@@ -33,6 +33,50 @@
 //! assert!(qe < 0.01, "quantisation error {qe}");
 //! ```
 //!
+//! # Variants
+//!
+//! | variant | preset | what differs |
+//! |---|---|---|
+//! | GNG (Fritzke 1995) | [`GngParams::fritzke_1995`], [`GngParams::fiser_2013`] | no utility |
+//! | GNG-U (Fritzke 1997) | [`GngParams::fritzke_1997`] | utility `U`, node of least `U` removed when `E_max > k U`, checked every `lambda` |
+//! | GNG-U2 (Toda et al. 2016) | [`GngParams::toda_2016`] | Euclidean (not squared) accumulation, check every `kappa = 10`, own utility decay, optional distance weights |
+//!
+//! Where the paper's text is literally wrong its form is still available:
+//! threshold insertion ([`Insertion::ErrorThreshold`], ERRATA 3) and
+//! `E_r = 0.1 (E_q + E_f)` ([`Inherit::ScaledSum`], ERRATA 4); the eq. 24-25
+//! node weight comes as printed ([`NodeWeight::Degree`]) and inverted
+//! ([`NodeWeight::InverseDegree`], ERRATA 15).
+//!
+//! # Tracking
+//!
+//! [`Gng::train`] keeps the network between calls, so a sequence of frames
+//! is followed by calling it once per frame with that frame's points (the
+//! paper's use, with GNG-U2 and about 2,000 signals per frame):
+//!
+//! ```
+//! use gng::{Gng3, GngParams, Stop};
+//! use rand::{Rng, SeedableRng};
+//!
+//! let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(3);
+//! let cloud: Vec<[f32; 3]> = (0..3000).map(|_| [rng.random(), rng.random(), rng.random()]).collect();
+//! let mut net = Gng3::new(GngParams::toda_2016()).unwrap();
+//! net.train(&cloud, Stop::Signals(30_000), &mut rng).unwrap();
+//! let mut frame = cloud.clone();
+//! for _ in 0..10 {
+//!     frame.iter_mut().for_each(|p| p[2] += 0.05); // the person moves up
+//!     net.train(&frame, Stop::Signals(2000), &mut rng).unwrap();
+//! }
+//! let mean_z: f32 = net.nodes().map(|n| n.position()[2]).sum::<f32>() / net.node_count() as f32;
+//! assert!((mean_z - 1.0).abs() < 0.1, "{mean_z}");
+//! ```
+//!
+//! # Determinism
+//!
+//! The caller's RNG drives all randomness; the same seed gives the
+//! bit-identical network, whatever [`Search`] back end is chosen (ties go to
+//! the smaller node index). Node handles ([`NodeId`]) are generational: a
+//! handle to a removed node returns `None`, never another node.
+//!
 //! Dependencies: `rand` (the caller's RNG drives sampling), `thiserror`
 //! (the error enum), `serde` (optional, feature `serde`: snapshots and
 //! parameters).
