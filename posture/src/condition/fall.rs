@@ -355,8 +355,11 @@ impl FallDetector {
 
     /// Processes one frame. Frame numbers must increase (gaps are fine: a
     /// dropped frame); a frame not after the previous one is ignored. Returns
-    /// the fall confirmed at this frame, if any; after an event, a new one
-    /// needs the body to be seen off the floor first.
+    /// the fall confirmed at this frame, if any. After an event, a new one
+    /// needs the body to be seen getting up first: off the floor and
+    /// [`FallParams::min_drop`] above its lowest since the event, so the
+    /// source that lags behind (the skeleton still descending when the cloud
+    /// confirms) does not raise the same fall twice.
     pub fn update(&mut self, frame: usize, observation: &Observation) -> Option<FallEvent> {
         if self.last_frame.is_some_and(|last| frame <= last) {
             return None;
@@ -377,8 +380,8 @@ impl FallDetector {
                 .is_some_and(|l| frame - l >= self.frames.lost);
             if lost && self.in_progress() {
                 let event = self.earliest_pending(frame, FallConfirmation::Lost);
-                self.skeleton.reset_after_event();
-                self.cloud.reset_after_event();
+                self.skeleton.reset_after_event(frame, &self.frames);
+                self.cloud.reset_after_event(frame, &self.frames);
                 return event;
             }
             self.skeleton.expire(frame, &self.frames);
@@ -397,8 +400,8 @@ impl FallDetector {
             }
         }
         if event.is_some() {
-            self.skeleton.reset_after_event();
-            self.cloud.reset_after_event();
+            self.skeleton.reset_after_event(frame, &self.frames);
+            self.cloud.reset_after_event(frame, &self.frames);
         }
         event
     }

@@ -45,8 +45,11 @@ pub(crate) struct Track {
     source: FallSource,
     samples: VecDeque<Sample>,
     phase: Phase,
-    /// False after an event until the body is seen off the floor again.
+    /// False after an event until the body is seen getting up: off the
+    /// floor and `min_drop` above its lowest since the event.
     armed: bool,
+    /// While disarmed, the lowest top seen since the event.
+    lowest_since_event: f32,
 }
 
 impl Track {
@@ -56,6 +59,7 @@ impl Track {
             samples: VecDeque::new(),
             phase: Phase::Idle,
             armed: true,
+            lowest_since_event: f32::NEG_INFINITY,
         }
     }
 
@@ -93,10 +97,18 @@ impl Track {
         })
     }
 
-    /// Back to idle after an event, disarmed until the body is off the floor.
-    pub fn reset_after_event(&mut self) {
+    /// Back to idle after an event at `frame`, disarmed until the body gets
+    /// up. A source seen lately carries on from its last top, so one that
+    /// lags behind the source that raised the event (still descending in
+    /// its own view) cannot raise the same fall again; one not seen for
+    /// `lost` frames re-arms on its first sample off the floor.
+    pub fn reset_after_event(&mut self, frame: usize, n: &FrameCounts) {
         self.phase = Phase::Idle;
         self.armed = false;
+        self.lowest_since_event = match self.samples.back() {
+            Some(s) if frame.saturating_sub(s.frame) <= n.lost => s.top,
+            _ => f32::NEG_INFINITY,
+        };
     }
 
     /// A frame without a sample from this source: drops a fall in progress
@@ -137,8 +149,11 @@ impl Track {
         let speed = self.downward_speed(s.frame, n.velocity_window, p.fps);
         let low = self.robust_low();
         let top = self.robust_top();
-        if !low && !self.active() {
-            self.armed = true;
+        if !self.armed {
+            self.lowest_since_event = self.lowest_since_event.min(top);
+            if !low && top >= self.lowest_since_event + p.min_drop {
+                self.armed = true;
+            }
         }
         if let Phase::Idle = self.phase {
             if self.armed && speed.is_some_and(|v| v >= p.fall_speed) {
@@ -205,7 +220,7 @@ impl Track {
                         peak_speed,
                         drop,
                     };
-                    self.reset_after_event();
+                    self.reset_after_event(s.frame, n);
                     return Some(event);
                 }
                 self.phase = Phase::OnFloor {
@@ -373,6 +388,69 @@ mod tests {
         assert!((top - 1.75).abs() < 1e-6);
     }
 
+    fn counts() -> FrameCounts {
+        FrameCounts {
+            velocity_window: 6,
+            max_fall: 45,
+            confirm: 9,
+            lost: 15,
+            history: 56,
+        }
+    }
+
+    /// Feeds `tops` from `first` on (low below 0.6 m); the frames of the events.
+    fn feed(t: &mut Track, first: usize, tops: &[f32]) -> Vec<usize> {
+        let (p, n) = (FallParams::default(), counts());
+        let mut events = Vec::new();
+        for (i, &top) in tops.iter().enumerate() {
+            let frame = first + i;
+            let low = top <= 0.6;
+            if let Some(e) = t.push(Sample { frame, top, low }, &p, &n) {
+                events.push(e.confirm_frame);
+            }
+        }
+        events
+    }
+
+    #[test]
+    fn a_source_lagging_behind_an_event_does_not_raise_it_again() {
+        let n = counts();
+        let mut t = Track::new(FallSource::Skeleton);
+        let mut tops = vec![1.7f32; 30];
+        // 2.4 m/s down from frame 30
+        tops.extend((1..=8).map(|k| 1.7 - 0.08 * k as f32));
+        assert!(feed(&mut t, 0, &tops).is_empty());
+        assert!(t.active(), "descending");
+        // the other source confirms the fall at frame 37
+        t.reset_after_event(37, &n);
+        let mut rest: Vec<f32> = (1..=8).map(|k| (1.06 - 0.1 * k as f32).max(0.3)).collect();
+        rest.extend([0.3; 40]);
+        assert!(
+            feed(&mut t, 38, &rest).is_empty(),
+            "the same fall raised twice"
+        );
+        // getting up, standing, and falling again is a new fall
+        let start = 38 + rest.len();
+        let mut again: Vec<f32> = (1..=20).map(|k| 0.3 + 0.07 * k as f32).collect();
+        again.extend([1.7; 30]);
+        again.extend((1..=18).map(|k| (1.7 - 0.1 * k as f32).max(0.3)));
+        again.extend([0.3; 20]);
+        assert_eq!(feed(&mut t, start, &again).len(), 1, "the second fall");
+    }
+
+    #[test]
+    fn a_source_not_seen_lately_rearms_off_the_floor() {
+        let n = counts();
+        let mut t = Track::new(FallSource::Skeleton);
+        assert!(feed(&mut t, 0, &[1.7; 10]).is_empty());
+        // lost from frame 10; an event raised by the other source at 40
+        t.reset_after_event(40, &n);
+        let mut tops = vec![1.7f32; 30];
+        tops.extend((1..=18).map(|k| (1.7 - 0.1 * k as f32).max(0.3)));
+        tops.extend([0.3; 20]);
+        assert_eq!(feed(&mut t, 41, &tops).len(), 1);
+    }
+
     #[test]
     fn onset_ignores_an_earlier_high_stretch() {
         // a tracked head at 1.65 m +- 1 cm, 6 cm higher for frames 20-24 (a
@@ -385,14 +463,7 @@ mod tests {
             })
             .collect();
         tops.extend((36..44).map(|f| (f, 1.65 - 0.06 * (f - 35) as f32)));
-        let n = FrameCounts {
-            velocity_window: 6,
-            max_fall: 45,
-            confirm: 9,
-            lost: 15,
-            history: 56,
-        };
-        let (onset, top) = track_with(&tops).find_onset(43, &n, 0.05);
+        let (onset, top) = track_with(&tops).find_onset(43, &counts(), 0.05);
         assert!((34..=36).contains(&onset), "onset {onset}");
         assert!((top - 1.65).abs() < 0.02, "{top}");
     }
