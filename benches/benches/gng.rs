@@ -7,7 +7,7 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use gng::reference::ReferenceGng;
 use gng::{GngParams, Search, Stop};
-use posture_benches::gng::{grow, grow_reference, human20k, params, tracking_network};
+use posture_benches::gng::{grow_reference, grow_to, human20k, params, tracking_network};
 use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;
 
@@ -27,7 +27,7 @@ fn growth(c: &mut Criterion) {
             }
             let p = params(search);
             g.bench_with_input(BenchmarkId::new(name, n), &n, |b, &n| {
-                b.iter(|| grow(&points, &p, &[n], 0));
+                b.iter(|| grow_to(&points, &p, n, 0));
             });
         }
         if n <= 1000 {

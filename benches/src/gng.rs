@@ -56,6 +56,18 @@ pub fn grow(points: &[[f32; 3]], p: &GngParams, sizes: &[usize], seed: u64) -> V
     out
 }
 
+/// Grows a fresh network to `n` nodes (nothing else: for criterion);
+/// returns the node count.
+#[must_use]
+pub fn grow_to(points: &[[f32; 3]], p: &GngParams, n: usize, seed: u64) -> usize {
+    let mut rng = Pcg64Mcg::seed_from_u64(seed);
+    let Ok(mut net) = Gng3::new(p.clone()) else {
+        return 0;
+    };
+    let _ = net.train(points, Stop::Nodes(n), &mut rng);
+    net.node_count()
+}
+
 /// The reference implementation grown to `n` nodes: seconds.
 #[must_use]
 pub fn grow_reference(points: &[[f32; 3]], n: usize, seed: u64) -> f64 {
