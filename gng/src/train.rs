@@ -99,10 +99,7 @@ impl<const D: usize> Gng<D> {
         let mut qe = None;
         match stop {
             Stop::Signals(n) => {
-                for _ in 0..n {
-                    let i = rng.random_range(0..len);
-                    self.learn(&points[i]);
-                }
+                self.learn_sampled(points, n, rng);
                 signals = n;
             }
             Stop::Nodes(n) => {
@@ -127,10 +124,7 @@ impl<const D: usize> Gng<D> {
                 let mut e = self.quantisation_error(points)?;
                 while e > target && signals < max_signals {
                     let chunk = every.min(max_signals - signals);
-                    for _ in 0..chunk {
-                        let i = rng.random_range(0..len);
-                        self.learn(&points[i]);
-                    }
+                    self.learn_sampled(points, chunk, rng);
                     signals += chunk;
                     e = self.quantisation_error(points)?;
                 }
@@ -146,6 +140,25 @@ impl<const D: usize> Gng<D> {
             reached,
             quantisation_error: qe,
         })
+    }
+
+    /// `n` learning steps on signals drawn uniformly from `points`. The next
+    /// signal is drawn and loaded one step ahead, so its (cache-missing)
+    /// load overlaps the current step; the RNG is used exactly as by a
+    /// plain loop.
+    fn learn_sampled<R: rand::Rng + ?Sized>(&mut self, points: &[[f32; D]], n: usize, rng: &mut R) {
+        if n == 0 {
+            return;
+        }
+        let len = points.len();
+        let mut next = points[rng.random_range(0..len)];
+        for k in 1..=n {
+            let v = next;
+            if k < n {
+                next = points[rng.random_range(0..len)];
+            }
+            self.learn(&v);
+        }
     }
 
     /// Mean over `points` of the squared (weighted) distance to the nearest

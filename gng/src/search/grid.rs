@@ -48,7 +48,7 @@ fn fmin(a: f32, b: f32) -> f32 {
 }
 
 /// How far (in cell edges) a node may drift before it is re-binned.
-const DRIFT: f32 = 0.03;
+const DRIFT: f32 = 0.06;
 
 /// Relative safety margin on every search bound (positions are binned
 /// with rounding).
@@ -231,7 +231,8 @@ impl<const D: usize> Grid<D> {
         grid.set_cell(grid.cell);
         let total: usize = grid.dims.iter().product();
         grid.count = vec![0; total];
-        grid.inline = vec![u32::MAX; total * Self::K];
+        // unused inline slots hold node 0, a valid index (masked out)
+        grid.inline = vec![0; total * Self::K];
         grid.spill = vec![Vec::new(); total];
         for (i, p) in pos.iter().enumerate() {
             grid.add(i as u32, p);
@@ -332,6 +333,8 @@ impl<const D: usize> Grid<D> {
         }
         if last >= Self::K {
             self.spill[cell].pop();
+        } else {
+            self.inline[cell * Self::K + last] = 0;
         }
         self.count[cell] -= 1;
     }
@@ -396,8 +399,10 @@ impl<const D: usize> Grid<D> {
         let n = self.count[cell] as usize;
         let base = cell * Self::K;
         let inline = &self.inline[base..base + Self::K];
-        for &e in &inline[..n.min(Self::K)] {
-            best.offer(dist_sq(v, &pos[e as usize], w), e);
+        // all K slots, the unused ones masked: no branch on the count
+        for (s, &e) in inline.iter().enumerate() {
+            let d = dist_sq(v, &pos[e as usize], w);
+            best.offer_masked(d, e, s < n);
         }
         if n > Self::K {
             for &e in &self.spill[cell] {
@@ -426,6 +431,9 @@ impl<const D: usize> Grid<D> {
     /// Exact nearest and second-nearest node of `v`.
     pub fn nearest2(&self, v: &[f32; D], w: &[f32; D], pos: &[[f32; D]]) -> Nearest2 {
         let mut best = Best2::empty();
+        if pos.is_empty() {
+            return best.finish();
+        }
         // The signal's cell and its offset `f` in it, in cell units; gaps
         // to neighbouring cells follow from `f` (minus the slack, in cell
         // units, for binning rounding and drift), squared and weighted.

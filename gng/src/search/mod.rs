@@ -65,17 +65,26 @@ impl Best2 {
         }
     }
 
+    /// Branch-free (min/max), so unpredictable candidates cost no
+    /// mispredictions.
     #[inline(always)]
     pub fn offer(&mut self, d: f32, i: u32) {
         let k = (u64::from(d.to_bits()) << 32) | u64::from(i);
-        if k < self.k2 {
-            if k < self.k1 {
-                self.k2 = self.k1;
-                self.k1 = k;
-            } else {
-                self.k2 = k;
-            }
-        }
+        let lo = self.k1.min(k);
+        let hi = self.k1.max(k);
+        self.k1 = lo;
+        self.k2 = self.k2.min(hi);
+    }
+
+    /// As [`Best2::offer`], ignoring the candidate unless `valid`.
+    #[inline(always)]
+    pub fn offer_masked(&mut self, d: f32, i: u32, valid: bool) {
+        let k = (u64::from(d.to_bits()) << 32) | u64::from(i);
+        let k = if valid { k } else { u64::MAX };
+        let lo = self.k1.min(k);
+        let hi = self.k1.max(k);
+        self.k1 = lo;
+        self.k2 = self.k2.min(hi);
     }
 
     /// The current second-best distance.
