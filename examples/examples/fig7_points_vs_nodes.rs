@@ -61,16 +61,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
 
     let (pw, ph, gap) = (560u32, 400u32, 10u32);
-    let width = clips.len() as u32 * (pw + gap) + gap;
+    let title = "Points to process per frame: depth readings, foreground points, GNG-U2 nodes";
+    let width = (clips.len() as u32 * (pw + gap) + gap)
+        .max(figures::text_width(title, 17.0) as u32 + 2 * gap);
     let height = ph + 80;
     let mut sheet = Sheet::new(width, height, [255, 255, 255]);
-    sheet.text(
-        gap as i32,
-        8,
-        "Points to process per frame: depth readings, foreground points, GNG-U2 nodes",
-        17.0,
-        INK,
-    );
+    sheet.text(gap as i32, 8, title, 17.0, INK);
     for (i, (clip, counts)) in clips.iter().zip(&series).enumerate() {
         let x0 = gap + i as u32 * (pw + gap);
         let r = Rect {

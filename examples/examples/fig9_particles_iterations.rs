@@ -12,7 +12,7 @@
 //! output folder.
 //!
 //! ```text
-//! cargo run --release -p posture-examples --example fig9_particles_iterations [-- --out <dir>] [--seeds 3]
+//! cargo run --release -p posture-examples --example fig9_particles_iterations [-- --out <dir>] [--seeds 2]
 //! ```
 
 use std::fmt::Write as _;
@@ -58,7 +58,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         &figures::bundled_clip()?,
         &figures::walk_config(),
         None,
-        "rendered CMU 02_01 walk",
+        "rendered CMU 02_01 walk, camera 4.5 m, yaw -30",
     )?;
     let truth = clip.truth.clone().unwrap_or_default();
     let seeds = seeds_arg();
@@ -157,7 +157,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         INK,
     );
     let charts = [
-        ("time per frame (median, wall-clock)", "ms", Measure::Time),
+        (
+            if points.iter().all(|p| p.cpu_ms.is_some()) {
+                "CPU time per frame (mean)"
+            } else {
+                "time per frame (median, wall-clock)"
+            },
+            "ms",
+            Measure::Time,
+        ),
         (
             "fitness evaluations per frame (mean)",
             "evaluations",
@@ -201,7 +209,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 /// What a chart plots.
 #[derive(Clone, Copy)]
 enum Measure {
-    /// Median wall-clock ms per frame.
+    /// Mean CPU ms per frame (median wall-clock ms where CPU time is not
+    /// available).
     Time,
     /// Fitness evaluations per frame.
     Evaluations,
@@ -212,7 +221,7 @@ enum Measure {
 impl Measure {
     fn value(self, p: &Point) -> f64 {
         match self {
-            Measure::Time => p.total_ms,
+            Measure::Time => p.cpu_ms.unwrap_or(p.total_ms),
             Measure::Evaluations => p.evaluations,
             Measure::Mpjpe => p.mpjpe_cm,
         }
@@ -241,7 +250,7 @@ fn curves(
         .caption(title, (figures::FONT_FAMILY, 15))
         .margin(8)
         .x_label_area_size(40)
-        .y_label_area_size(56)
+        .y_label_area_size(60)
         .build_cartesian_2d(-0.3f64..(PARTICLES.len() as f64 - 0.7), 0.0..top.max(1e-3))?;
     ch.configure_mesh()
         .x_desc("particles")
@@ -254,6 +263,10 @@ fn curves(
             } else {
                 String::new()
             }
+        })
+        .y_label_formatter(&|v| match m {
+            Measure::Evaluations => format!("{v:.0}"),
+            _ => format!("{v:.1}"),
         })
         .label_style((figures::FONT_FAMILY, 13))
         .axis_desc_style((figures::FONT_FAMILY, 14))
@@ -296,7 +309,10 @@ fn curves(
         }
     }
     ch.configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
+        .position(match m {
+            Measure::Mpjpe => SeriesLabelPosition::UpperRight,
+            _ => SeriesLabelPosition::UpperLeft,
+        })
         .background_style(WHITE.mix(0.85))
         .border_style(RGBColor(180, 180, 180))
         .label_font((figures::FONT_FAMILY, 13))
@@ -311,14 +327,14 @@ fn thread_cpu_ns() -> Option<u64> {
     s.split_whitespace().next()?.parse().ok()
 }
 
-/// `--seeds N` (default 3): tracker seeds per setting.
+/// `--seeds N` (default 2): tracker seeds per setting.
 fn seeds_arg() -> usize {
     let args: Vec<String> = std::env::args().collect();
     args.iter()
         .position(|a| a == "--seeds")
         .and_then(|i| args.get(i + 1))
         .and_then(|v| v.parse().ok())
-        .unwrap_or(3)
+        .unwrap_or(2)
         .max(1)
 }
 
@@ -327,7 +343,8 @@ fn table(points: &[Point], frames: usize, skip: usize, seeds: usize) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "Rendered CMU 02_01 walk (bundled clip), 320x240, Kinect v1 noise, {frames} frames; \
+        "Rendered CMU 02_01 walk (bundled clip; camera 4.5 m, yaw -30, as in the accuracy table), \
+         320x240, Kinect v1 noise, {frames} frames; \
          accuracy over frames {skip}.. (after the T-pose and its blend); {seeds} tracker seeds \
          per setting (MPJPE over all, with the range of single seeds). CPU ms/frame: the \
          thread's CPU time over all frames and seeds divided by their number (T-pose initial \

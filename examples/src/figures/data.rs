@@ -53,18 +53,20 @@ pub fn urfd_fall01() -> Option<PathBuf> {
     dir.is_dir().then_some(dir)
 }
 
-/// A render configuration for the CMU walks: the camera behind and to the
-/// side of the start (`yaw 150 deg, 2.5 m`, see
-/// [`CameraPlacement`](posture::CameraPlacement)) so that the walker stays in
-/// view, and no wall (the walk would pass through it).
+/// The render configuration of the walk 02_01 in the accuracy table of
+/// `benches/BENCHMARKS.md` (`benches/scripts/accuracy.sh`): the defaults
+/// with the camera 4.5 m from the start, 30 degrees to the walker's right
+/// (`yaw -30`), so that the walker comes towards it at an angle; only the
+/// first 86 frames (the T-pose prefix and 56 frames of walking), after which
+/// the walker passes beside the camera and out of view.
 #[must_use]
 pub fn walk_config() -> RenderConfig {
     let mut cfg = RenderConfig {
-        wall: None,
+        max_frames: Some(86),
         ..RenderConfig::default()
     };
-    cfg.camera.yaw_deg = 150.0;
-    cfg.camera.distance = 2.5;
+    cfg.camera.yaw_deg = -30.0;
+    cfg.camera.distance = 4.5;
     cfg
 }
 
