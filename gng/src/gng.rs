@@ -9,7 +9,7 @@
 //! When `s` gets tiny the stored values are folded back (`stored *= s,
 //! s = 1`). Utilities use their own factor (`chi`).
 
-use crate::graph::Graph;
+use crate::graph::{Graph, ADJ_INLINE};
 use crate::params::{GngParams, Inherit, Insertion, Metric, Search};
 use crate::search::{grid::Grid, linear::Soa, Nearest2};
 use crate::{scan, GngError};
@@ -343,14 +343,17 @@ impl<const D: usize> Gng<D> {
         // neighbours, age the winner's edges (ERRATA 2: g1, not s1).
         let (eps_b, eps_n) = (self.params.eps_b, self.params.eps_n);
         let age_max = self.params.age_max;
-        let Graph {
-            pos, adj, edges, ..
-        } = &mut self.graph;
-        move_node(pos, &mut self.index, s1, v, eps_b);
+        move_node(&mut self.graph.pos, &mut self.index, s1, v, eps_b);
+        let list = self.graph.adj[s1 as usize];
         let mut stale = false;
-        for a in &adj[s1 as usize] {
-            move_node(pos, &mut self.index, a.node, v, eps_n);
-            let e = &mut edges[a.edge as usize];
+        for k in 0..list.len as usize {
+            let a = if k < ADJ_INLINE {
+                list.inline[k]
+            } else {
+                self.graph.adj_at(s1, k)
+            };
+            move_node(&mut self.graph.pos, &mut self.index, a.node, v, eps_n);
+            let e = &mut self.graph.edges[a.edge as usize];
             e.age += 1;
             stale |= e.age > age_max;
         }
@@ -382,11 +385,11 @@ impl<const D: usize> Gng<D> {
         let mut lonely = std::mem::take(&mut self.scratch);
         lonely.clear();
         let mut k = 0;
-        while k < self.graph.adj[s1 as usize].len() {
-            let a = self.graph.adj[s1 as usize][k];
+        while k < self.graph.degree(s1) {
+            let a = self.graph.adj_at(s1, k);
             if self.graph.edges[a.edge as usize].age > age_max {
                 self.graph.remove_edge(a.edge);
-                if self.graph.adj[a.node as usize].is_empty() {
+                if self.graph.degree(a.node) == 0 {
                     lonely.push(a.node);
                 }
                 // the swap-removal put another entry at k
@@ -394,7 +397,7 @@ impl<const D: usize> Gng<D> {
                 k += 1;
             }
         }
-        if self.graph.adj[s1 as usize].is_empty() {
+        if self.graph.degree(s1) == 0 {
             lonely.push(s1);
         }
         self.remove_lonely(&mut lonely);
@@ -432,7 +435,7 @@ impl<const D: usize> Gng<D> {
         }
         let mut f = u32::MAX;
         let mut fe = f64::NEG_INFINITY;
-        for a in &self.graph.adj[q as usize] {
+        for a in self.graph.adj_iter(q) {
             let e = self.graph.error[a.node as usize];
             if e > fe || (e == fe && a.node < f) {
                 fe = e;
@@ -483,18 +486,20 @@ impl<const D: usize> Gng<D> {
         }
         let l = scan::argmin(&self.graph.utility);
         let l = l as u32;
-        let alone = self.graph.adj[l as usize]
-            .iter()
-            .filter(|a| self.graph.adj[a.node as usize].len() == 1)
+        let alone = self
+            .graph
+            .adj_iter(l)
+            .filter(|a| self.graph.degree(a.node) == 1)
             .count();
         if n - 1 - alone < 2 {
             return;
         }
         let mut lonely = std::mem::take(&mut self.scratch);
         lonely.clear();
-        while let Some(a) = self.graph.adj[l as usize].last().copied() {
+        while self.graph.degree(l) > 0 {
+            let a = self.graph.adj_at(l, self.graph.degree(l) - 1);
             self.graph.remove_edge(a.edge);
-            if self.graph.adj[a.node as usize].is_empty() {
+            if self.graph.degree(a.node) == 0 {
                 lonely.push(a.node);
             }
         }

@@ -64,13 +64,14 @@ impl<const D: usize> NodeRef<'_, D> {
     /// The number of edges at this node.
     #[must_use]
     pub fn degree(&self) -> usize {
-        self.net.graph.adj[self.dense as usize].len()
+        self.net.graph.degree(self.dense)
     }
 
     /// The handles of the node's neighbours.
     pub fn neighbours(&self) -> impl Iterator<Item = NodeId> + '_ {
-        self.net.graph.adj[self.dense as usize]
-            .iter()
+        self.net
+            .graph
+            .adj_iter(self.dense)
             .map(|a| self.net.id_of(a.node))
     }
 }
