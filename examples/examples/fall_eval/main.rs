@@ -34,7 +34,7 @@
 //! step) into a temporary folder, with `labels.csv` for the synthetic
 //! motions, and run by [`posture::run::track_sequence`] with
 //! [`RunParams::default`]. Body sizes (height 0.85-1.1 of the 1.87 m CMU
-//! rig, girth 0.85-1.25), camera distance (2.5-5 m), height (0.9-2.4 m),
+//! rig, girth 0.85-1.25), camera distance (2.5-5 m), height (0.9-2.2 m),
 //! yaw and pitch vary across the set.
 //!
 //! Scoring: the labelled onset is the last frame at rest before a synthetic
@@ -118,13 +118,15 @@ fn evaluate(
     let after_impact = hit
         .zip(r.impact)
         .map(|(h, i)| tracked.falls[h].confirm_frame as i64 - i as i64);
-    let label_acc = r.seq.labels().map(|truth| {
+    // over the labelled frames but the falling ones, as `posture evaluate`
+    let label_acc = r.seq.labels().and_then(|truth| {
         let scored: Vec<bool> = truth
             .iter()
             .zip(&tracked.labels)
             .filter_map(|(t, l)| t.filter(|t| *t != Label::Falling).map(|t| t == *l))
             .collect();
-        scored.iter().filter(|ok| **ok).count() as f64 / scored.len().max(1) as f64
+        let correct = scored.iter().filter(|ok| **ok).count();
+        (!scored.is_empty()).then(|| correct as f64 / scored.len() as f64)
     });
     let events: Vec<String> = tracked
         .falls
