@@ -35,23 +35,52 @@ pub fn params(search: Search) -> GngParams {
     p
 }
 
-/// One growth run: seconds to reach each size in `sizes` (cumulative) and
-/// the quantisation error there (measured off the clock).
+/// This thread's CPU time in nanoseconds, from
+/// `/proc/thread-self/schedstat` (updated at scheduler ticks and context
+/// switches, so only good over many milliseconds); `None` off Linux.
 #[must_use]
-pub fn grow(points: &[[f32; 3]], p: &GngParams, sizes: &[usize], seed: u64) -> Vec<(f64, f32)> {
+pub fn thread_cpu_ns() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    s.split_whitespace().next()?.parse().ok()
+}
+
+/// One point of a growth run: cumulative wall and CPU seconds to reach a
+/// size, and the quantisation error there (measured off the clock).
+#[derive(Debug, Clone, Copy)]
+pub struct GrowthPoint {
+    /// Wall-clock seconds.
+    pub wall_s: f64,
+    /// Thread CPU seconds (NaN where unavailable).
+    pub cpu_s: f64,
+    /// Mean squared point-to-nearest-node distance, m².
+    pub qe: f32,
+}
+
+/// One growth run: a [`GrowthPoint`] at each size in `sizes`.
+#[must_use]
+pub fn grow(points: &[[f32; 3]], p: &GngParams, sizes: &[usize], seed: u64) -> Vec<GrowthPoint> {
     let mut rng = Pcg64Mcg::seed_from_u64(seed);
     let Ok(mut net) = Gng3::new(p.clone()) else {
         return Vec::new();
     };
-    let mut elapsed = 0.0;
+    let (mut wall, mut cpu) = (0.0, 0.0);
     let mut out = Vec::new();
     for &n in sizes {
+        let c0 = thread_cpu_ns();
         let t = Instant::now();
         if net.train(points, Stop::Nodes(n), &mut rng).is_err() {
             return out;
         }
-        elapsed += t.elapsed().as_secs_f64();
-        out.push((elapsed, net.quantisation_error(points).unwrap_or(f32::NAN)));
+        wall += t.elapsed().as_secs_f64();
+        cpu += match (c0, thread_cpu_ns()) {
+            (Some(a), Some(b)) => b.saturating_sub(a) as f64 * 1e-9,
+            _ => f64::NAN,
+        };
+        out.push(GrowthPoint {
+            wall_s: wall,
+            cpu_s: cpu,
+            qe: net.quantisation_error(points).unwrap_or(f32::NAN),
+        });
     }
     out
 }
@@ -93,25 +122,32 @@ pub fn tracking_network(points: &[[f32; 3]], seed: u64) -> Option<(Gng3, Pcg64Mc
     Some((net, rng))
 }
 
-/// Milliseconds per 2,000-signal frame update (median over `frames`),
-/// the points shifted a little each frame as a walking person would be;
-/// also the network's node count.
+/// Milliseconds per 2,000-signal frame update: the median wall time over
+/// `frames` frames and the mean thread CPU time, the points shifted a
+/// little each frame as a walking person would be; also the network's node
+/// count.
 #[must_use]
-pub fn frame_ms(points: &[[f32; 3]], frames: usize, seed: u64) -> (f64, usize) {
+pub fn frame_ms(points: &[[f32; 3]], frames: usize, seed: u64) -> (f64, f64, usize) {
     let Some((mut net, mut rng)) = tracking_network(points, seed) else {
-        return (f64::NAN, 0);
+        return (f64::NAN, f64::NAN, 0);
     };
     let mut frame = points.to_vec();
     let mut times = Vec::with_capacity(frames);
+    let mut cpu_ns = 0u64;
     for _ in 0..frames {
         for p in &mut frame {
             p[0] += 0.003;
         }
+        let c0 = thread_cpu_ns();
         let t = Instant::now();
         let _ = net.train(&frame, Stop::Signals(2000), &mut rng);
         times.push(t.elapsed().as_secs_f64() * 1e3);
+        if let (Some(a), Some(b)) = (c0, thread_cpu_ns()) {
+            cpu_ns += b.saturating_sub(a);
+        }
     }
-    (median(&mut times), net.node_count())
+    let cpu = cpu_ns as f64 * 1e-6 / frames.max(1) as f64;
+    (median(&mut times), cpu, net.node_count())
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -123,8 +159,14 @@ fn median(v: &mut [f64]) -> f64 {
     }
 }
 
+fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len() as f64
+}
+
 /// Measures and returns the report's JSON line; `quick` keeps it under a
-/// few seconds.
+/// few seconds. Times are medians over seeds of wall-clock seconds; the
+/// `cpu_` fields are means of the thread's CPU time (less sensitive to a
+/// busy machine; `cpu_t200_s` over 20 extra runs, as one is a few ticks).
 #[must_use]
 pub fn report(quick: bool) -> Option<serde_json::Value> {
     let points = human20k()?;
@@ -135,43 +177,49 @@ pub fn report(quick: bool) -> Option<serde_json::Value> {
         &[200, 1000, 5000]
     };
     let fast = params(Search::AUTO);
-    let mut runs: Vec<Vec<(f64, f32)>> =
-        (0..seeds).map(|s| grow(&points, &fast, sizes, s)).collect();
-    let col = |runs: &mut Vec<Vec<(f64, f32)>>, k: usize, time: bool| -> Option<f64> {
-        let mut v: Vec<f64> = runs
-            .iter()
-            .filter_map(|r| r.get(k))
-            .map(|&(t, q)| if time { t } else { f64::from(q) })
-            .collect();
+    let runs: Vec<Vec<GrowthPoint>> = (0..seeds).map(|s| grow(&points, &fast, sizes, s)).collect();
+    let col = |runs: &[Vec<GrowthPoint>], k: usize, f: fn(&GrowthPoint) -> f64| -> Option<f64> {
+        let mut v: Vec<f64> = runs.iter().filter_map(|r| r.get(k)).map(f).collect();
         (!v.is_empty()).then(|| median(&mut v))
     };
-    let t200 = col(&mut runs, 0, true);
-    let t1000 = col(&mut runs, 1, true);
-    let t5000 = col(&mut runs, 2, true);
-    let qe200 = col(&mut runs, 0, false);
-    let qe1000 = col(&mut runs, 1, false);
-    let qe5000 = col(&mut runs, 2, false);
-    let mut linear: Vec<Vec<(f64, f32)>> = (0..seeds)
+    let cpu = |runs: &[Vec<GrowthPoint>], k: usize| -> Option<f64> {
+        let v: Vec<f64> = runs
+            .iter()
+            .filter_map(|r| r.get(k))
+            .map(|g| g.cpu_s)
+            .collect();
+        (!v.is_empty()).then(|| mean(&v))
+    };
+    let wall = |g: &GrowthPoint| g.wall_s;
+    let qe = |g: &GrowthPoint| f64::from(g.qe);
+    let small: Vec<Vec<GrowthPoint>> = (0..if quick { 4 } else { 20 })
+        .map(|s| grow(&points, &fast, &[200], 100 + s))
+        .collect();
+    let linear: Vec<Vec<GrowthPoint>> = (0..seeds)
         .map(|s| grow(&points, &params(Search::Linear), &[200, 1000], s))
         .collect();
-    let linear_t1000 = col(&mut linear, 1, true);
     let naive_seeds = if quick { 1 } else { 3 };
     let mut naive: Vec<f64> = (0..naive_seeds)
         .map(|s| grow_reference(&points, 1000, s))
         .collect();
     let naive_t1000 = median(&mut naive);
-    let (frame, frame_nodes) = frame_ms(&points, if quick { 20 } else { 500 }, 1);
+    let (frame, frame_cpu, frame_nodes) = frame_ms(&points, if quick { 20 } else { 500 }, 1);
     Some(serde_json::json!({
         "bench": "gng",
-        "t200_s": t200,
-        "t1000_s": t1000,
-        "t5000_s": t5000,
-        "qe200": qe200,
-        "qe1000": qe1000,
-        "qe5000": qe5000,
-        "linear_t1000_s": linear_t1000,
+        "t200_s": col(&runs, 0, wall),
+        "t1000_s": col(&runs, 1, wall),
+        "t5000_s": col(&runs, 2, wall),
+        "qe200": col(&runs, 0, qe),
+        "qe1000": col(&runs, 1, qe),
+        "qe5000": col(&runs, 2, qe),
         "naive_t1000_s": naive_t1000,
         "frame_2000_signals_ms": frame,
+        "linear_t200_s": col(&linear, 0, wall),
+        "linear_t1000_s": col(&linear, 1, wall),
+        "cpu_t200_s": cpu(&small, 0),
+        "cpu_t1000_s": cpu(&runs, 1),
+        "cpu_t5000_s": cpu(&runs, 2),
+        "cpu_frame_ms": frame_cpu,
         "frame_nodes": frame_nodes,
         "seeds": seeds,
     }))
