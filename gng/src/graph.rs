@@ -24,16 +24,6 @@ pub(crate) struct Edge {
     pub age: u32,
 }
 
-impl Edge {
-    fn other(&self, n: u32) -> u32 {
-        if self.a == n {
-            self.b
-        } else {
-            self.a
-        }
-    }
-}
-
 /// Neighbour entries stored inline per node.
 pub(crate) const ADJ_INLINE: usize = 7;
 
@@ -277,12 +267,6 @@ impl<const D: usize> Graph<D> {
             }
         }
         Some(last)
-    }
-
-    /// The other end of edge `e` seen from `n`.
-    #[allow(dead_code)]
-    pub fn other(&self, e: u32, n: u32) -> u32 {
-        self.edges[e as usize].other(n)
     }
 }
 
