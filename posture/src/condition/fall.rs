@@ -79,7 +79,7 @@ impl Default for FallParams {
         FallParams {
             fps: 30.0,
             velocity_window_s: 0.2,
-            fall_speed: 1.3,
+            fall_speed: 1.6,
             stop_speed: 0.3,
             onset_tolerance: 0.05,
             max_fall_duration_s: 1.5,
@@ -89,7 +89,7 @@ impl Default for FallParams {
             near_floor_centroid: 0.35,
             lying_aspect: 1.5,
             lying_max_centroid: 0.5,
-            confirm_time_s: 0.3,
+            confirm_time_s: 0.1,
             rise_speed: 0.3,
             lost_time_s: 0.5,
             skeleton_cloud_tolerance: 0.6,
