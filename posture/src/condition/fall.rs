@@ -16,11 +16,14 @@ pub struct FallParams {
     /// fps): short against the 0.3–0.5 s a fall takes to gain speed, long
     /// enough for a robust slope.
     pub velocity_window_s: f32,
-    /// Downward speed of the top of the body that starts a fall (default 1.3
+    /// Downward speed of the top of the body that starts a fall (default 1.6
     /// m/s): Bourke et al. (2008) separated falls from all daily activities
     /// with a 1.3 m/s threshold on the vertical trunk velocity, reached on
     /// average 323 ms before impact; Wu (2000) found fall velocities 2–3 times
-    /// those of sitting down or lying down (0.3–0.6 m/s).
+    /// those of sitting down or lying down (0.3–0.6 m/s). The head (or the
+    /// cloud's top) moves faster than the trunk and a tracked head jitters,
+    /// so the default is higher: at 1.3 m/s a 3 s lying-down raised an alarm
+    /// from the skeleton (`fall_eval`, benches/BENCHMARKS.md).
     pub fall_speed: f32,
     /// Downward speed below which a descent that has not reached the floor
     /// counts as ended (default 0.3 m/s).
@@ -57,7 +60,9 @@ pub struct FallParams {
     /// the top up to about 0.9 m, has the centroid at 0.35–0.45 m; lying on a
     /// bed puts it at 0.6 m or more.
     pub lying_max_centroid: f32,
-    /// Time on the floor, not rising, that confirms a fall (default 0.3 s).
+    /// Time on the floor, not rising, that confirms a fall (default 0.1 s:
+    /// with 0.3 s, falls taking over 0.7 s to reach the floor were alerted
+    /// later than 1 s after their onset).
     pub confirm_time_s: f32,
     /// Upward speed of the top that counts as getting up: such frames do not
     /// count towards the confirmation (default 0.3 m/s).
