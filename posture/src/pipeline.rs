@@ -3,7 +3,6 @@
 
 use std::time::Instant;
 
-use dh_skeleton::Joint;
 use glam::Vec3;
 use gng::{Gng3, GngParams, Stop};
 use rand::SeedableRng;
@@ -78,7 +77,7 @@ pub struct FrameOutput {
     pub skeleton: Option<Skeleton>,
     /// The fitness of the skeleton (lower is better).
     pub fitness: f32,
-    /// Per-joint confidence in `[0, 1]`, indexed by [`Joint::index`].
+    /// Per-joint confidence in `[0, 1]`, indexed by [`crate::Joint::index`].
     pub confidence: [f32; 16],
     /// Foreground points of the person.
     pub foreground_points: usize,
@@ -358,10 +357,4 @@ pub fn depth_points(k: &Intrinsics, img: &DepthImage, step: u32) -> Vec<Vec3> {
         }
     }
     pts
-}
-
-/// The joints a frame reports, by name order (for writers).
-#[must_use]
-pub fn joint_rows(s: &Skeleton) -> Vec<(Joint, Vec3)> {
-    Joint::ALL.iter().map(|&j| (j, s.get(j))).collect()
 }
