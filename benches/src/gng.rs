@@ -2,7 +2,8 @@
 //! Fišer et al.'s parameters (time to 200 / 1,000 / 5,000 nodes,
 //! quantisation error), for the fast engine (grid search), the linear scan,
 //! and the plain reference implementation; and the tracking case (2,000
-//! signals per frame on a 200-node GNG-U2 network).
+//! signals per frame on a GNG-U2 network with `max_nodes = 200`, which its
+//! utility removals hold at about 171 nodes on this cloud).
 
 use std::time::Instant;
 
@@ -133,19 +134,21 @@ pub fn frame_ms(points: &[[f32; 3]], frames: usize, seed: u64) -> (f64, f64, usi
     };
     let mut frame = points.to_vec();
     let mut times = Vec::with_capacity(frames);
-    let mut cpu_ns = 0u64;
+    // CPU time read once around the loop: a read per frame (a system
+    // call) would evict the caches between frames
+    let c0 = thread_cpu_ns();
     for _ in 0..frames {
         for p in &mut frame {
             p[0] += 0.003;
         }
-        let c0 = thread_cpu_ns();
         let t = Instant::now();
         let _ = net.train(&frame, Stop::Signals(2000), &mut rng);
         times.push(t.elapsed().as_secs_f64() * 1e3);
-        if let (Some(a), Some(b)) = (c0, thread_cpu_ns()) {
-            cpu_ns += b.saturating_sub(a);
-        }
     }
+    let cpu_ns = match (c0, thread_cpu_ns()) {
+        (Some(a), Some(b)) => b.saturating_sub(a),
+        _ => 0,
+    };
     let cpu = cpu_ns as f64 * 1e-6 / frames.max(1) as f64;
     (median(&mut times), cpu, net.node_count())
 }
@@ -170,6 +173,8 @@ fn mean(v: &[f64]) -> f64 {
 #[must_use]
 pub fn report(quick: bool) -> Option<serde_json::Value> {
     let points = human20k()?;
+    // the tracking case first, on a fresh heap
+    let (frame, frame_cpu, frame_nodes) = frame_ms(&points, if quick { 20 } else { 500 }, 1);
     let seeds: u64 = if quick { 1 } else { 5 };
     let sizes: &[usize] = if quick {
         &[200, 1000]
@@ -203,7 +208,6 @@ pub fn report(quick: bool) -> Option<serde_json::Value> {
         .map(|s| grow_reference(&points, 1000, s))
         .collect();
     let naive_t1000 = median(&mut naive);
-    let (frame, frame_cpu, frame_nodes) = frame_ms(&points, if quick { 20 } else { 500 }, 1);
     Some(serde_json::json!({
         "bench": "gng",
         "t200_s": col(&runs, 0, wall),

@@ -238,7 +238,10 @@ impl<const D: usize> Gng<D> {
 
     /// One signal. On an empty network the first two signals only seed the
     /// two initial nodes (step 0) and are not counted as learning signals;
-    /// after that, steps 1-9 run.
+    /// after that, steps 1-9 run. The step itself is deterministic; `rng`
+    /// is taken so that every entry point has the same shape (and for
+    /// variants that need randomness), [`Gng::train`] uses it to draw
+    /// signals.
     pub fn step<R: rand::Rng + ?Sized>(
         &mut self,
         signal: &[f32; D],

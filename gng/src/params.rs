@@ -113,11 +113,12 @@ pub enum Search {
 
 impl Search {
     /// The default: linear scan for small networks, grid from 96 nodes
-    /// with about 3 nodes per occupied cell (the fastest settings measured
-    /// on `bench/human20k.txt`, see `benches/BENCHMARKS.md`).
+    /// with about 5 nodes per occupied cell (the fastest settings measured
+    /// on `bench/human20k.txt`, growth and tracking; see
+    /// `benches/BENCHMARKS.md`).
     pub const AUTO: Search = Search::Auto {
         grid_from: 96,
-        nodes_per_cell: 3.0,
+        nodes_per_cell: 5.0,
     };
 }
 

@@ -254,9 +254,10 @@ impl<const D: usize> Grid<D> {
     }
 
     /// Whether the grid no longer fits the network (grown, shrunk, or
-    /// too many nodes off the box) and should be rebuilt.
+    /// more than about 1/16 of the nodes off the box: tracked clouds move,
+    /// and the clamped border cells then fill up) and should be rebuilt.
     pub fn stale(&self, n: usize) -> bool {
-        n > 2 * self.built_for || 4 * n < self.built_for || 4 * self.outside > n + 16
+        n > 2 * self.built_for || 4 * n < self.built_for || 16 * self.outside > n + 16
     }
 
     /// The density the grid was built with.
