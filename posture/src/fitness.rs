@@ -390,6 +390,23 @@ struct Segment {
     reach2: f32,
 }
 
+impl Segment {
+    /// The distance of one node that the node loop of [`nearest_cylinder`]
+    /// computes for whole arrays: `|r - rho|` inside the cylinder, `OUTSIDE`
+    /// beyond it.
+    #[inline]
+    fn score_distance(&self, g: Vec3) -> f32 {
+        let p = g - self.a;
+        let t = (p.dot(self.ab) * self.inv_len2).clamp(0.0, 1.0);
+        let r2 = (p - self.ab * t).length_squared();
+        if r2 <= self.reach2 {
+            (r2.sqrt() - self.rho).abs()
+        } else {
+            OUTSIDE
+        }
+    }
+}
+
 /// Scores a pose (its fitted points, see [`BodyModel::points`]) against the
 /// evidence. `body_height` scales the link radii. Lower is better.
 #[must_use]
@@ -679,14 +696,7 @@ pub fn link_support(
         let g = ev.node(i);
         let mut best = (OUTSIDE, usize::MAX);
         for (k, seg) in segs.iter().enumerate() {
-            let p = g - seg.a;
-            let t = (p.dot(seg.ab) * seg.inv_len2).clamp(0.0, 1.0);
-            let r2 = (p - seg.ab * t).length_squared();
-            let e = if r2 <= seg.reach2 {
-                (r2.sqrt() - seg.rho).abs()
-            } else {
-                OUTSIDE
-            };
+            let e = seg.score_distance(g);
             if e < best.0 {
                 best = (e, k);
             }

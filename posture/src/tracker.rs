@@ -463,7 +463,7 @@ impl Tracker {
         let full = self
             .prev
             .unwrap_or_else(|| self.standing_template(Vec3::ZERO));
-        self.make_fit(TrackStatus::NoPerson, &full, f32::INFINITY, 0, None)
+        self.make_fit(TrackStatus::NoPerson, &full, f32::INFINITY, 0)
     }
 
     /// Root position guess: the node centroid pushed back by the trunk's
@@ -620,7 +620,7 @@ impl Tracker {
             None
         };
         self.prev = Some(best);
-        Ok(self.make_fit(status, &best, best_cost, total, Some(ev)))
+        Ok(self.make_fit(status, &best, best_cost, total))
     }
 
     /// One stage of [`Tracker::refine`]: bounds from the anatomical limits
@@ -759,7 +759,6 @@ impl Tracker {
         full: &[f32; FULL],
         cost: f32,
         evaluations: usize,
-        _ev: Option<&Evidence>,
     ) -> Fit {
         let (angles, root, lengths) = split(full, &self.base_lengths);
         let mut fk = Vec::new();
