@@ -102,6 +102,20 @@ pub const FIRST_RIB_POINT: usize = 16;
 /// Hand length (wrist to fingertips) as a share of the forearm: Winter's
 /// 0.108 H over 0.146 H.
 pub const HAND_PER_FOREARM: f32 = 0.74;
+/// Share of the DH table's lateral offset of the chest rib points (0.75 l2
+/// from the spine) kept in the fitted body. With the flank radius (0.045 H)
+/// the table's points would put the flank surface at about 0.12 H from the
+/// spine, where a real chest is about 0.17 H broad (half-breadth 0.085 H;
+/// NASA-STD-3000 anthropometry): at half the offset the flank surface lies at
+/// 0.084 H. A trunk drawn too broad makes the silhouette terms prefer a trunk
+/// turned side-on, whose projection is narrower.
+pub const CHEST_RIB_INSET: f32 = 0.5;
+
+/// Share of the waist rib points' offset (l6, the hip joint half-distance)
+/// kept: the flank surface then lies at about 0.08 H, the waist's
+/// half-breadth.
+pub const WAIST_RIB_INSET: f32 = 0.65;
+
 /// Ankle-to-toe reach, forward, as a share of the shank: about 0.11 H over
 /// 0.246 H (Winter's foot length 0.152 H less the heel behind the ankle).
 pub const FOOT_PER_SHANK: f32 = 0.45;
@@ -267,6 +281,26 @@ impl BodyModel {
         frames.iter().map(|&f| Vec3::from(out[f])).collect()
     }
 
+    /// Pulls the rib points toward the spine axis (the centre shoulder to
+    /// centre hip line) by [`CHEST_RIB_INSET`] and [`WAIST_RIB_INSET`].
+    fn inset_ribs(&self, points: &mut [Vec3]) {
+        let a = points[Joint::CenterShoulder.index()];
+        let ab = points[Joint::CenterHip.index()] - a;
+        let inv = 1.0 / ab.length_squared().max(1e-12);
+        for r in 0..4 {
+            let Some(p) = points.get_mut(FIRST_RIB_POINT + r) else {
+                break;
+            };
+            let c = a + ab * ((*p - a).dot(ab) * inv);
+            let k = if r < 2 {
+                CHEST_RIB_INSET
+            } else {
+                WAIST_RIB_INSET
+            };
+            *p = c + (*p - c) * k;
+        }
+    }
+
     /// The underlying DH model.
     #[must_use]
     pub fn human(&self) -> &HumanModel {
@@ -368,6 +402,7 @@ impl BodyModel {
         for (p, &f) in points.iter_mut().zip(&self.point_frames) {
             *p = Vec3::from(scratch[f]);
         }
+        self.inset_ribs(points);
         let e = self.first_extra;
         let forward = tf.matrix3 * glam::Vec3A::X;
         let forward = Vec3::from(forward);

@@ -50,6 +50,18 @@ enum Stage {
 /// (l6).
 const LENGTH_GROUPS: [&[usize]; 5] = [&[0], &[1], &[2, 3], &[4, 6, 7], &[5]];
 
+/// Shoulder joint half-distance as a share of body height. Winter's 0.259 H
+/// shoulder width (the `dh-skeleton` default for `l2`) is a breadth across
+/// the deltoids; the glenohumeral joint centres lie about 4 cm inside each
+/// side, about 0.21 H apart.
+pub const SHOULDER_HALF_WIDTH: f32 = 0.105;
+
+/// Hip joint half-distance as a share of body height. Winter's 0.191 H hip
+/// width (the `dh-skeleton` default for `l6`) is the breadth across the
+/// greater trochanters; the hip joint centres sit about 6-7 cm inside them,
+/// about 0.11 H apart.
+pub const HIP_HALF_WIDTH: f32 = 0.055;
+
 /// Settings of the tracker.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrackerParams {
@@ -85,9 +97,26 @@ pub struct TrackerParams {
     /// A tracked fit with a cost above this also gets a fresh search from a
     /// standing pose; the better of the two is kept.
     pub recover_cost: f32,
+    /// A tracked fit whose cost exceeds this multiple of the running mean
+    /// cost of recent frames also gets the fresh search (a relative test
+    /// that works whatever the scene's usual cost level).
+    pub recover_ratio: f32,
     /// At most one such fresh search in this many frames (it costs about
     /// ten frames' worth of evaluations).
     pub recover_every: usize,
+    /// Half-width (degrees) of the heading range a fresh search covers
+    /// around the last trusted heading. The fitness sees the body's front
+    /// and back surfaces alike, so a search over every heading often
+    /// returns the person turned about; people do not turn that fast.
+    pub heading_window_deg: f32,
+    /// For this many frames after the last trusted fit the heading window
+    /// applies; afterwards (a person who left and came back) every heading
+    /// is searched.
+    pub heading_memory: usize,
+    /// Passes of the staged search per frame (trunk, then each limb); a
+    /// second pass, with half the spreads, refits the trunk with the limbs
+    /// where they now are.
+    pub refine_passes: usize,
     /// Fewer GNG nodes than this: no person.
     pub min_nodes: usize,
     /// Assume the first frame with a person shows a T-pose (the paper's
@@ -104,10 +133,10 @@ impl Default for TrackerParams {
             fitness: FitnessParams::default(),
             init_particles: 48,
             init_iterations: 80,
-            particles: 20,
-            iterations: 15,
-            limb_particles: 12,
-            limb_iterations: 12,
+            particles: 16,
+            iterations: 12,
+            limb_particles: 10,
+            limb_iterations: 10,
             angle_spread_deg: 12.0,
             translation_spread: 0.06,
             rotation_spread_deg: 8.0,
@@ -115,7 +144,11 @@ impl Default for TrackerParams {
             velocity_damping: 0.5,
             lost_cost: 0.55,
             recover_cost: 0.3,
+            recover_ratio: 1.5,
             recover_every: 6,
+            heading_window_deg: 60.0,
+            heading_memory: 30,
+            refine_passes: 2,
             min_nodes: 20,
             tpose_init: true,
             seed: 0x5eed,
@@ -143,12 +176,15 @@ impl TrackerParams {
         positive("iterations", self.iterations)?;
         positive("limb_particles", self.limb_particles)?;
         positive("limb_iterations", self.limb_iterations)?;
+        positive("refine_passes", self.refine_passes)?;
         for (name, v) in [
             ("angle_spread_deg", self.angle_spread_deg),
             ("translation_spread", self.translation_spread),
             ("rotation_spread_deg", self.rotation_spread_deg),
             ("lost_cost", self.lost_cost),
             ("recover_cost", self.recover_cost),
+            ("recover_ratio", self.recover_ratio),
+            ("heading_window_deg", self.heading_window_deg),
         ] {
             if !v.is_finite() || v <= 0.0 {
                 return Err(Error::InvalidParameter {
@@ -344,6 +380,11 @@ pub struct Tracker {
     lost: bool,
     /// Frames since the last fresh search.
     since_recovery: usize,
+    /// Running mean of the cost of recent tracked frames.
+    typical_cost: Option<f32>,
+    /// Heading of the last trusted fit, and frames since it.
+    last_heading: Option<f32>,
+    since_trusted: usize,
     angle_lo: [f32; N_ANGLES],
     angle_hi: [f32; N_ANGLES],
 }
@@ -394,6 +435,9 @@ impl Tracker {
             prev2: None,
             lost: false,
             since_recovery: 0,
+            typical_cost: None,
+            last_heading: None,
+            since_trusted: 0,
             angle_lo,
             angle_hi,
         };
@@ -407,6 +451,9 @@ impl Tracker {
         for i in 0..N_LENGTHS {
             self.base_lengths[i] = l[i] as f32;
         }
+        // Joint-centre widths rather than body breadths (see the constants).
+        self.base_lengths[1] = SHOULDER_HALF_WIDTH * self.height;
+        self.base_lengths[5] = HIP_HALF_WIDTH * self.height;
     }
 
     /// The body model used.
@@ -433,12 +480,15 @@ impl Tracker {
         self.prev = None;
         self.prev2 = None;
         self.scales = None;
+        self.typical_cost = None;
+        self.last_heading = None;
         self.lost = false;
     }
 
     /// Fits one frame. `height_hint` is the person's height estimated from
     /// the cloud (used before the lengths are known).
     pub fn step(&mut self, ev: &Evidence, height_hint: Option<f32>) -> Result<Fit, Error> {
+        self.since_trusted = self.since_trusted.saturating_add(1);
         let Some(centroid) = ev
             .centroid()
             .filter(|_| ev.node_count() >= self.params.min_nodes)
@@ -521,13 +571,19 @@ impl Tracker {
 
     fn reacquire(&mut self, ev: &Evidence, centroid: Vec3) -> Result<Fit, Error> {
         let root = self.root_guess(centroid);
-        let template = self.standing_template(root);
-        // Root only from a standing pose, over all headings.
+        let mut template = self.standing_template(root);
+        // Root only from a standing pose: over every heading, or around the
+        // last trusted one while it is recent.
+        let window = self.heading_window();
+        if let Some((h, _)) = window {
+            template[ROOT + 3] = h;
+        }
         let free: Vec<Vec<usize>> = (ROOT..SCALES).map(|i| vec![i]).collect();
         let lo_hi = |i: usize| -> (f64, f64) {
             let c = f64::from(template[i]);
-            match i {
+            match (i, window) {
                 _ if i < ROOT + 3 => (c - 0.6, c + 0.6),
+                (_, Some((h, w))) if i == ROOT + 3 => (f64::from(h - w), f64::from(h + w)),
                 _ if i == ROOT + 3 => (-std::f64::consts::PI, std::f64::consts::PI),
                 _ => (-1.7, 1.7),
             }
@@ -535,6 +591,14 @@ impl Tracker {
         let (best, evals, _) = self.run(ev, &template, &free, lo_hi, None, Stage::Init)?;
         self.prev2 = None;
         self.refine(ev, best, evals, TrackStatus::Reacquired, true)
+    }
+
+    /// The heading and half-width (radians) a fresh search covers: around
+    /// the last trusted heading while it is recent, else `None` (all).
+    fn heading_window(&self) -> Option<(f32, f32)> {
+        let heading = self.last_heading?;
+        (self.since_trusted <= self.params.heading_memory)
+            .then_some((heading, self.params.heading_window_deg.to_radians()))
     }
 
     fn predict(&mut self, ev: &Evidence, centroid: Vec3) -> Result<Fit, Error> {
@@ -549,7 +613,14 @@ impl Tracker {
         }
         let mut fit = self.refine(ev, centre, 0, TrackStatus::Tracked, false)?;
         self.since_recovery = self.since_recovery.saturating_add(1);
-        if fit.cost <= self.params.recover_cost || self.since_recovery < self.params.recover_every {
+        let typical = self.typical_cost.unwrap_or(fit.cost);
+        let poor =
+            fit.cost > self.params.recover_cost || fit.cost > self.params.recover_ratio * typical;
+        if !poor {
+            // Running mean over about ten good frames.
+            self.typical_cost = Some(typical + 0.1 * (fit.cost - typical));
+        }
+        if !poor || self.since_recovery < self.params.recover_every {
             return Ok(fit);
         }
         self.since_recovery = 0;
@@ -586,27 +657,31 @@ impl Tracker {
         let k = if wide { 3.0 } else { 1.0 };
         let angle_spread = f64::from(self.params.angle_spread_deg.to_radians()) * k;
         let mut total = evaluations;
-        // Stage 1: root, trunk, head.
-        let trunk: Vec<Vec<usize>> = (ROOT..SCALES).chain(8..12).map(|i| vec![i]).collect();
-        let (best, evals, _) = self.stage(
-            ev,
-            &centre,
-            &trunk,
-            angle_spread,
-            k,
-            if wide { Stage::Init } else { Stage::Body },
-        )?;
-        total += evals;
-        let mut best = best;
-        // Stage 2: each limb.
+        let mut best = centre;
         let mut best_cost = f32::INFINITY;
-        for (li, limb) in LIMBS.iter().enumerate() {
-            let free: Vec<Vec<usize>> = limb.iter().map(|&i| vec![i]).collect();
-            let (b, evals, c) =
-                self.stage(ev, &best, &free, angle_spread * 1.5, k, Stage::Limb(li))?;
+        for pass in 0..self.params.refine_passes {
+            // Later passes start from a fit that is already close.
+            let shrink = if pass == 0 { 1.0 } else { 0.5 };
+            let (k, angle_spread) = (k * shrink, angle_spread * shrink);
+            // Stage 1: root, trunk, head.
+            let trunk: Vec<Vec<usize>> = (ROOT..SCALES).chain(8..12).map(|i| vec![i]).collect();
+            let stage = if wide && pass == 0 {
+                Stage::Init
+            } else {
+                Stage::Body
+            };
+            let (b, evals, _) = self.stage(ev, &best, &trunk, angle_spread, k, stage)?;
             total += evals;
             best = b;
-            best_cost = c;
+            // Stage 2: each limb.
+            for (li, limb) in LIMBS.iter().enumerate() {
+                let free: Vec<Vec<usize>> = limb.iter().map(|&i| vec![i]).collect();
+                let (b, evals, c) =
+                    self.stage(ev, &best, &free, angle_spread * 1.5, k, Stage::Limb(li))?;
+                total += evals;
+                best = b;
+                best_cost = c;
+            }
         }
         let status = if best_cost > self.params.lost_cost {
             TrackStatus::Lost
@@ -614,6 +689,10 @@ impl Tracker {
             status
         };
         self.lost = status == TrackStatus::Lost;
+        if status.is_tracked() {
+            self.last_heading = Some(best[ROOT + 3]);
+            self.since_trusted = 0;
+        }
         self.prev2 = if status == TrackStatus::Tracked {
             self.prev
         } else {
