@@ -394,13 +394,35 @@ impl Segment {
     /// The distance of one node that the node loop of [`nearest_cylinder`]
     /// computes for whole arrays: `|r - rho|` inside the cylinder, `OUTSIDE`
     /// beyond it.
-    #[inline]
+    #[inline(always)]
     fn score_distance(&self, g: Vec3) -> f32 {
-        let p = g - self.a;
-        let t = (p.dot(self.ab) * self.inv_len2).clamp(0.0, 1.0);
-        let r2 = (p - self.ab * t).length_squared();
+        self.surface_distance(g.x, g.y, g.z)
+    }
+
+    /// [`Segment::score_distance`] on plain components, written so that
+    /// the node loop vectorises: comparisons rather than `f32::clamp` and
+    /// `f32::min` (no NaN handling; node positions are checked finite).
+    #[inline(always)]
+    #[allow(clippy::manual_clamp)] // f32::clamp's NaN rule costs the vector loop
+    fn surface_distance(&self, x: f32, y: f32, z: f32) -> f32 {
+        let px = x - self.a.x;
+        let py = y - self.a.y;
+        let pz = z - self.a.z;
+        let t = (px * self.ab.x + py * self.ab.y + pz * self.ab.z) * self.inv_len2;
+        let t = if t < 0.0 {
+            0.0
+        } else if t > 1.0 {
+            1.0
+        } else {
+            t
+        };
+        let dx = px - t * self.ab.x;
+        let dy = py - t * self.ab.y;
+        let dz = pz - t * self.ab.z;
+        let r2 = dx * dx + dy * dy + dz * dz;
+        let e = (r2.sqrt() - self.rho).abs();
         if r2 <= self.reach2 {
-            (r2.sqrt() - self.rho).abs()
+            e
         } else {
             OUTSIDE
         }
@@ -462,21 +484,41 @@ const OUTSIDE: f32 = 1.0e9;
 /// Min-merges into `best` each node's distance to the nearest cylinder
 /// surface (or axis) among `links`, `OUTSIDE` where no cylinder holds it.
 fn nearest_cylinder(segs: &[Segment], ev: &Evidence, best: &mut [f32]) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        #[allow(unsafe_code)]
+        // SAFETY: the CPU reported AVX2, all that `nearest_cylinder_avx2`
+        // requires; its body is safe code.
+        unsafe {
+            nearest_cylinder_avx2(segs, ev, best);
+        }
+        return;
+    }
+    nearest_cylinder_portable(segs, ev, best);
+}
+
+/// [`nearest_cylinder_portable`] compiled for AVX2: eight nodes per
+/// instruction instead of four. Only plain multiplies, adds and square
+/// roots (no fused multiply-add), so its results equal the portable
+/// build's bit for bit.
+///
+/// # Safety
+/// The CPU must support AVX2.
+#[cfg(target_arch = "x86_64")]
+#[allow(unsafe_code)]
+#[target_feature(enable = "avx2")]
+unsafe fn nearest_cylinder_avx2(segs: &[Segment], ev: &Evidence, best: &mut [f32]) {
+    nearest_cylinder_portable(segs, ev, best);
+}
+
+#[inline(always)]
+fn nearest_cylinder_portable(segs: &[Segment], ev: &Evidence, best: &mut [f32]) {
     let n = best.len();
     let (xs, ys, zs) = (&ev.xs[..n], &ev.ys[..n], &ev.zs[..n]);
     for s in segs {
         for i in 0..n {
-            let px = xs[i] - s.a.x;
-            let py = ys[i] - s.a.y;
-            let pz = zs[i] - s.a.z;
-            let t = ((px * s.ab.x + py * s.ab.y + pz * s.ab.z) * s.inv_len2).clamp(0.0, 1.0);
-            let dx = px - t * s.ab.x;
-            let dy = py - t * s.ab.y;
-            let dz = pz - t * s.ab.z;
-            let r2 = dx * dx + dy * dy + dz * dz;
-            let e = (r2.sqrt() - s.rho).abs();
-            let e = if r2 <= s.reach2 { e } else { OUTSIDE };
-            best[i] = best[i].min(e);
+            let e = s.surface_distance(xs[i], ys[i], zs[i]);
+            best[i] = if e < best[i] { e } else { best[i] };
         }
     }
 }
@@ -797,6 +839,52 @@ mod tests {
         assert_eq!(inv.weights, vec![1.0, 0.25]);
         assert!(Evidence::new(&nodes, &[1], NodeWeighting::Degree, None).is_err());
         assert!(Evidence::new(&[Vec3::NAN], &[1], NodeWeighting::Degree, None).is_err());
+    }
+
+    #[test]
+    fn every_build_of_the_node_loop_agrees_bit_for_bit() {
+        // 203 nodes (not a multiple of the block) around 24 segments.
+        let mut state = 12345u32;
+        let mut next = || {
+            state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (state >> 8) as f32 / (1u32 << 24) as f32 - 0.5
+        };
+        let nodes: Vec<Vec3> = (0..203)
+            .map(|_| Vec3::new(next(), next() * 2.0, 3.0 + next()))
+            .collect();
+        let ev =
+            Evidence::new(&nodes, &vec![2; nodes.len()], NodeWeighting::Uniform, None).unwrap();
+        let segs: Vec<Segment> = (0..24)
+            .map(|_| {
+                let a = Vec3::new(next(), next() * 2.0, 3.0 + next());
+                let ab = Vec3::new(next(), next(), next()) * 0.6;
+                let rho = 0.03 + 0.05 * (next() + 0.5);
+                Segment {
+                    a,
+                    ab,
+                    inv_len2: 1.0 / ab.length_squared().max(1e-12),
+                    rho,
+                    reach2: (rho + 0.12) * (rho + 0.12),
+                }
+            })
+            .collect();
+        let mut dispatched = vec![OUTSIDE; nodes.len()];
+        nearest_cylinder(&segs, &ev, &mut dispatched);
+        let mut portable = vec![OUTSIDE; nodes.len()];
+        nearest_cylinder_portable(&segs, &ev, &mut portable);
+        let scalar: Vec<f32> = nodes
+            .iter()
+            .map(|&g| {
+                segs.iter()
+                    .map(|s| s.score_distance(g))
+                    .fold(OUTSIDE, f32::min)
+            })
+            .collect();
+        let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&dispatched), bits(&portable));
+        assert_eq!(bits(&portable), bits(&scalar));
+        assert!(portable.iter().any(|&d| d < OUTSIDE), "some node inside");
+        assert!(portable.contains(&OUTSIDE), "some node outside");
     }
 
     #[test]
