@@ -54,6 +54,10 @@ impl Default for PipelineParams {
     }
 }
 
+/// Pixels from the image edge within which the person counts as cut by the
+/// border (the median filter leaves the outermost pixels unreliable).
+const BORDER_MARGIN: u32 = 2;
+
 /// Wall-clock time of each stage of one frame, milliseconds.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct StageTimings {
@@ -85,6 +89,11 @@ pub struct FrameOutput {
     pub nodes: usize,
     /// Fitness evaluations spent.
     pub evaluations: usize,
+    /// The person reaches the left, right or top border of the image (see
+    /// [`Foreground::touches_border`]), so part of the body may be out of
+    /// view and the skeleton is a guess for that part. Always false for
+    /// [`Pipeline::process_cloud`].
+    pub truncated: bool,
     /// Timing of each stage.
     pub timings: StageTimings,
 }
@@ -196,6 +205,7 @@ impl Pipeline {
             self.params.silhouette_step,
         )?;
         let mut out = self.fit_points(&fg.points, Some(silhouette))?;
+        out.truncated = !fg.is_empty() && fg.touches_border(self.intrinsics.width, BORDER_MARGIN);
         out.timings.foreground_ms = (t1 - t0).as_secs_f64() * 1e3;
         out.timings.total_ms = t0.elapsed().as_secs_f64() * 1e3;
         self.last_fg = Some(fg);
@@ -272,6 +282,7 @@ impl Pipeline {
             foreground_points: points.len(),
             nodes: nodes.len(),
             evaluations: fit.evaluations,
+            truncated: false,
             timings: StageTimings {
                 foreground_ms: 0.0,
                 gng_ms: (t1 - t0).as_secs_f64() * 1e3,

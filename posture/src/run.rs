@@ -116,7 +116,9 @@ pub fn track_sequence(
             cloud,
             floor,
         };
-        if let Some(ev) = detector.update(i, &obs) {
+        if out.truncated {
+            detector.out_of_view(i);
+        } else if let Some(ev) = detector.update(i, &obs) {
             falls.push(ev);
         }
         frame_ms.push(t.elapsed().as_secs_f64() * 1e3);

@@ -411,6 +411,23 @@ impl FallDetector {
         event
     }
 
+    /// The person is only partly in the picture at `frame` (cut by the image
+    /// border, see [`crate::FrameOutput::truncated`]): neither the
+    /// skeleton's nor the cloud's heights mean anything then (someone
+    /// walking out of the picture looks like a fast drop), so nothing is
+    /// judged. A fall in progress is dropped rather than confirmed, and both
+    /// sources start afresh once the person is wholly in view. The cost: a
+    /// fall that ends with the person partly out of the picture is missed.
+    pub fn out_of_view(&mut self, frame: usize) {
+        if self.last_frame.is_some_and(|last| frame <= last) {
+            return;
+        }
+        self.last_frame = Some(frame);
+        self.last_observed = None;
+        self.skeleton = Track::new(FallSource::Skeleton);
+        self.cloud = Track::new(FallSource::Cloud);
+    }
+
     /// Ends the recording: a fall still in progress (fast descent seen, not
     /// yet confirmed or cleared) is reported as [`FallConfirmation::EndOfStream`]
     /// at the last frame given. The detector then starts afresh.

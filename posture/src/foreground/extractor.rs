@@ -31,6 +31,18 @@ impl Foreground {
     pub fn is_empty(&self) -> bool {
         self.points.is_empty()
     }
+
+    /// Whether the kept person reaches the left, right or top edge of a
+    /// `width x height` image (within `margin` pixels): part of the body is
+    /// then likely out of the picture. The bottom edge is not counted: a
+    /// camera close to the person often cuts the feet, and someone lying on
+    /// the floor near the camera reaches it too.
+    #[must_use]
+    pub fn touches_border(&self, width: u32, margin: u32) -> bool {
+        self.pixels
+            .iter()
+            .any(|&(u, v)| u <= margin || u.saturating_add(margin + 1) >= width || v <= margin)
+    }
 }
 
 /// How the current frame is compared.
