@@ -695,3 +695,31 @@ fn real_kinect_frames_ur_fall() {
         assert!(spread < 0.6, "frame {}: depth spread {spread}", f.number);
     }
 }
+
+#[test]
+fn a_person_cut_by_the_image_border_is_reported() {
+    let bg = render(Some(4.0), &[], None);
+    let extract = |person: Block| {
+        let frame = render(Some(4.0), &[person], None);
+        let mut fx =
+            ForegroundExtractor::new(params(), camera(), BackgroundModel::Image(bg.clone()))
+                .unwrap();
+        fx.extract(&frame, None).unwrap()
+    };
+    let whole = extract(Block::person(0.1, 2.5));
+    assert!(!whole.is_empty());
+    assert!(!whole.touches_border(W, 2), "wholly in view");
+    // Half out of the right side of the picture (its edge at x = 1.975 m).
+    let right = extract(Block::person(1.9, 2.5));
+    assert!(!right.is_empty());
+    assert!(right.touches_border(W, 2));
+    // So close that the head leaves the top of the picture.
+    let near = extract(Block::person(0.0, 0.8));
+    assert!(!near.is_empty());
+    assert!(near.touches_border(W, 2));
+    // The bottom edge does not count: feet cut off stay "in view".
+    // (At 1.5 m the lowest rows of the picture see the legs, not the floor.)
+    let feet_cut = extract(Block::person(0.1, 1.5));
+    assert!(feet_cut.pixels.iter().any(|&(_, v)| v + 3 >= H));
+    assert!(!feet_cut.touches_border(W, 2));
+}

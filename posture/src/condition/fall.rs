@@ -557,6 +557,40 @@ mod tests {
     }
 
     #[test]
+    fn leaving_the_picture_drops_a_fall_in_progress() {
+        // The same fast descent as `lost_during_a_fall_raises_it`, but the
+        // person is cut by the image border before vanishing.
+        let mut d = FallDetector::new(FallParams::default()).unwrap();
+        for f in 0..30 {
+            assert!(d.update(f, &cloud(1.7)).is_none());
+        }
+        for f in 30..40 {
+            assert!(d.update(f, &cloud(1.7 - 0.08 * (f - 29) as f32)).is_none());
+        }
+        assert!(d.in_progress());
+        d.out_of_view(40);
+        assert!(!d.in_progress());
+        d.out_of_view(40); // not after the previous frame: ignored
+        for f in 41..60 {
+            assert!(d.update(f, &Observation::default()).is_none(), "frame {f}");
+        }
+        assert!(d.finish().is_none());
+        // Back in view and standing: a new fall is detected as usual.
+        for f in 60..90 {
+            assert!(d.update(f, &cloud(1.7)).is_none());
+        }
+        let mut event = None;
+        for f in 90..130 {
+            let top = (1.7 - 0.08 * (f - 89) as f32).max(0.3);
+            event = event.or(d.update(f, &cloud(top)));
+        }
+        assert!(
+            event.is_some_and(|e| (88..=92).contains(&e.onset_frame)),
+            "{event:?}"
+        );
+    }
+
+    #[test]
     fn lost_during_a_fall_raises_it() {
         let mut d = FallDetector::new(FallParams::default()).unwrap();
         for f in 0..30 {
