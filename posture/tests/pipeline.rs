@@ -137,3 +137,38 @@ fn partial_cost_equals_full_cost() {
         assert!((full - part).abs() < 1e-5, "limb {limb}: {full} vs {part}");
     }
 }
+
+#[test]
+fn invalid_tracker_settings_are_rejected() {
+    use posture::{Error, Tracker, TrackerParams};
+    let up = glam::Vec3::NEG_Y;
+    assert!(Tracker::new(TrackerParams::default(), up).is_ok());
+    let bad = [
+        TrackerParams {
+            refine_passes: 0,
+            ..TrackerParams::default()
+        },
+        TrackerParams {
+            recover_ratio: f32::NAN,
+            ..TrackerParams::default()
+        },
+        TrackerParams {
+            heading_window_deg: -5.0,
+            ..TrackerParams::default()
+        },
+        TrackerParams {
+            particles: 0,
+            ..TrackerParams::default()
+        },
+    ];
+    for p in bad {
+        assert!(
+            matches!(
+                Tracker::new(p.clone(), up),
+                Err(Error::InvalidParameter { .. })
+            ),
+            "{p:?}"
+        );
+    }
+    assert!(Tracker::new(TrackerParams::default(), glam::Vec3::ZERO).is_err());
+}
