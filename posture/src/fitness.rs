@@ -25,13 +25,18 @@
 //! of the observed surface costs that gap. Without it a limb may be parked
 //! anywhere the data term does not look.
 //!
+//! The *collision term* (beyond the paper) penalises a body that passes
+//! through itself: an arm inside the trunk, one leg through the other. A
+//! limb the nodes do not pin down otherwise hides inside the trunk at no
+//! cost; measured in `benches/BENCHMARKS.md`.
+//!
 //! Node weights (eqs. 24–25, ERRATA 15): uniform, the literal degree, or its
 //! inverse ([`NodeWeighting`]).
 
 use glam::Vec3;
 
-use crate::body::{BodyModel, Link};
-use crate::{Error, Intrinsics};
+use crate::body::{BodyModel, Link, LinkKind};
+use crate::{Error, Intrinsics, Joint};
 
 /// Which form of eq. 23 scores a node.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -81,6 +86,10 @@ pub struct FitnessParams {
     pub coverage_scale: f32,
     /// Samples per link for the coverage term (default 3).
     pub samples_per_link: usize,
+    /// Weight of the collision term (arms inside the trunk, one leg
+    /// through the other; see the module docs); a penetration of
+    /// `coverage_scale` costs this much. 0 disables it. Default 0.1.
+    pub collision_weight: f32,
 }
 
 impl Default for FitnessParams {
@@ -94,6 +103,7 @@ impl Default for FitnessParams {
             coverage_weight: 1.0,
             coverage_scale: 0.05,
             samples_per_link: 3,
+            collision_weight: 0.1,
         }
     }
 }
@@ -107,6 +117,7 @@ impl FitnessParams {
             form: FitnessForm::Literal,
             weighting: NodeWeighting::Degree,
             coverage_weight: 0.0,
+            collision_weight: 0.0,
             ..FitnessParams::default()
         }
     }
@@ -127,6 +138,12 @@ impl FitnessParams {
         pos("cutoff", self.cutoff)?;
         pos("tau", self.tau)?;
         pos("coverage_scale", self.coverage_scale)?;
+        if !self.collision_weight.is_finite() || self.collision_weight < 0.0 {
+            return Err(Error::InvalidParameter {
+                name: "collision_weight",
+                reason: format!("must be finite and >= 0, got {}", self.collision_weight),
+            });
+        }
         if !self.coverage_weight.is_finite() || self.coverage_weight < 0.0 {
             return Err(Error::InvalidParameter {
                 name: "coverage_weight",
@@ -446,10 +463,62 @@ pub fn cost(
             data_term(params, body.links(), body_height, points, ev, scratch)
         }
     };
+    let data = data + collision_term(params, points, body_height);
     if params.coverage_weight == 0.0 {
         return data;
     }
     data + params.coverage_weight * coverage_term(params, body.links(), body_height, points, ev)
+}
+
+/// The self-collision term: how deep the arms reach into the trunk's core
+/// and one leg into the other, summed over a few samples per limb, per
+/// [`FitnessParams::coverage_scale`], times
+/// [`FitnessParams::collision_weight`].
+///
+/// Without it a limb the nodes do not pin down can hide inside the trunk
+/// (or cross through the other leg) at no cost: the nodes it should explain
+/// are few, and inside the body it breaks neither the silhouette nor free
+/// space. Bodies do not interpenetrate; Ganapathi et al. (*Real-time human
+/// pose tracking from range data*, ECCV 2012) likewise constrain their
+/// model against self-collision.
+///
+/// - Arms: samples from the upper arm's outer quarter to the wrist must stay
+///   `(r_spine + r_upper_arm) H` (0.086 H) from the spine axis, taken from a
+///   little below the shoulders (where the arm joins the trunk) to the hips.
+/// - Legs: samples of one thigh and shank must stay 1.2 thigh radii from the
+///   other leg's thigh and shank axes (thighs touch, they do not overlap).
+fn collision_term(params: &FitnessParams, points: &[Vec3], body_height: f32) -> f32 {
+    if params.collision_weight == 0.0 || points.len() < 16 {
+        return 0.0;
+    }
+    let j = |x: Joint| points[x.index()];
+    let from_segment = |p: Vec3, a: Vec3, b: Vec3| {
+        let ab = b - a;
+        let t = ((p - a).dot(ab) / ab.length_squared().max(1e-12)).clamp(0.0, 1.0);
+        p.distance(a + ab * t)
+    };
+    let mut depth = 0.0;
+    let core_top = j(Joint::CenterShoulder).lerp(j(Joint::CenterHip), 0.15);
+    let core_bottom = j(Joint::CenterHip);
+    let arm_clearance =
+        (LinkKind::Spine.radius_ratio() + LinkKind::UpperArm.radius_ratio()) * body_height;
+    for (shoulder, elbow, wrist) in [
+        (Joint::LeftShoulder, Joint::LeftElbow, Joint::LeftHand),
+        (Joint::RightShoulder, Joint::RightElbow, Joint::RightHand),
+    ] {
+        let (s, e, w) = (j(shoulder), j(elbow), j(wrist));
+        for p in [s.lerp(e, 0.75), e, e.lerp(w, 0.5), w] {
+            depth += (arm_clearance - from_segment(p, core_top, core_bottom)).max(0.0);
+        }
+    }
+    let leg_clearance = 1.2 * LinkKind::Thigh.radius_ratio() * body_height;
+    let (lh, lk, lf) = (j(Joint::LeftHip), j(Joint::LeftKnee), j(Joint::LeftFoot));
+    let (rh, rk, rf) = (j(Joint::RightHip), j(Joint::RightKnee), j(Joint::RightFoot));
+    for p in [lh.lerp(lk, 0.5), lk, lk.lerp(lf, 0.5), lf] {
+        let d = from_segment(p, rh, rk).min(from_segment(p, rk, rf));
+        depth += (leg_clearance - d).max(0.0);
+    }
+    params.collision_weight * depth / params.coverage_scale
 }
 
 fn fill_segments(
@@ -635,6 +704,7 @@ pub fn cost_partial(
         nearest_cylinder(&scratch.segments, ev, &mut scratch.best);
         score_nodes(params, &scratch.best, ev)
     };
+    let data = data + collision_term(params, points, body_height);
     if params.coverage_weight == 0.0 {
         return data;
     }
@@ -885,6 +955,82 @@ mod tests {
         assert_eq!(bits(&portable), bits(&scalar));
         assert!(portable.iter().any(|&d| d < OUTSIDE), "some node inside");
         assert!(portable.contains(&OUTSIDE), "some node outside");
+    }
+
+    /// A 1.7 m body standing upright (y up), arms hanging 0.2 m out from
+    /// the spine, as fitted points (16 joints, then unused entries).
+    fn standing_points() -> Vec<Vec3> {
+        let mut p = vec![Vec3::ZERO; 24];
+        let mut set = |j: Joint, x: f32, y: f32| p[j.index()] = Vec3::new(x, y, 3.0);
+        set(Joint::CenterShoulder, 0.0, 1.4);
+        set(Joint::CenterTorso, 0.0, 1.15);
+        set(Joint::CenterHip, 0.0, 0.9);
+        set(Joint::Head, 0.0, 1.62);
+        for (side, sh, el, ha, hi, kn, ft) in [
+            (
+                1.0,
+                Joint::LeftShoulder,
+                Joint::LeftElbow,
+                Joint::LeftHand,
+                Joint::LeftHip,
+                Joint::LeftKnee,
+                Joint::LeftFoot,
+            ),
+            (
+                -1.0,
+                Joint::RightShoulder,
+                Joint::RightElbow,
+                Joint::RightHand,
+                Joint::RightHip,
+                Joint::RightKnee,
+                Joint::RightFoot,
+            ),
+        ] {
+            set(sh, 0.18 * side, 1.4);
+            set(el, 0.2 * side, 1.1);
+            set(ha, 0.2 * side, 0.85);
+            set(hi, 0.095 * side, 0.9);
+            set(kn, 0.1 * side, 0.48);
+            set(ft, 0.1 * side, 0.07);
+        }
+        p
+    }
+
+    #[test]
+    fn collision_term_counts_limbs_inside_the_body() {
+        let params = FitnessParams::default();
+        let upright = standing_points();
+        assert_eq!(collision_term(&params, &upright, 1.7), 0.0);
+        // The left forearm folded into the belly.
+        let mut arm = upright.clone();
+        arm[Joint::LeftHand.index()] = Vec3::new(-0.05, 1.0, 3.0);
+        let arm_cost = collision_term(&params, &arm, 1.7);
+        assert!(arm_cost > 0.0);
+        // The left leg swung across through the right one.
+        let mut legs = upright.clone();
+        legs[Joint::LeftKnee.index()] = Vec3::new(-0.1, 0.48, 3.0);
+        legs[Joint::LeftFoot.index()] = Vec3::new(-0.12, 0.07, 3.0);
+        assert!(collision_term(&params, &legs, 1.7) > 0.0);
+        // Deeper inside costs more; the weight scales it; 0 turns it off.
+        let mut deeper = arm.clone();
+        deeper[Joint::LeftElbow.index()] = Vec3::new(0.05, 1.1, 3.0);
+        assert!(collision_term(&params, &deeper, 1.7) > arm_cost);
+        let double = FitnessParams {
+            collision_weight: 0.2,
+            ..params
+        };
+        assert!((collision_term(&double, &arm, 1.7) - 2.0 * arm_cost).abs() < 1e-6);
+        let off = FitnessParams {
+            collision_weight: 0.0,
+            ..params
+        };
+        assert_eq!(collision_term(&off, &deeper, 1.7), 0.0);
+        assert!(FitnessParams {
+            collision_weight: -1.0,
+            ..params
+        }
+        .validate()
+        .is_err());
     }
 
     #[test]
