@@ -23,7 +23,9 @@
 //! falls outside the person's silhouette costs its distance to the silhouette
 //! (from a distance transform of the mask), and a sample that floats in front
 //! of the observed surface costs that gap. Without it a limb may be parked
-//! anywhere the data term does not look.
+//! anywhere the data term does not look. A sample beyond the image border,
+//! where the silhouette reaches that border, is unobserved and costs
+//! nothing (the person goes on out of the picture).
 //!
 //! The *collision term* (beyond the paper) penalises a body that passes
 //! through itself: an arm inside the trunk, one leg through the other. A
@@ -230,12 +232,19 @@ impl Silhouette {
         let v = (k.fy as f32 * p.y / p.z + k.cy as f32) / self.step as f32;
         let metres_per_cell = p.z * self.step as f32 / k.fx as f32;
         if !(u >= 0.0 && v >= 0.0 && (u as usize) < self.width && (v as usize) < self.height) {
-            // Outside the image: as far as the nearest border plus the rest.
+            // Outside the image. Where the person reaches that border the
+            // sample is unobserved, not wrong: the body goes on out of the
+            // picture. Elsewhere: as far as the nearest border cell is from
+            // the silhouette, plus the rest.
             let du = (-u).max(u - self.width as f32).max(0.0);
             let dv = (-v).max(v - self.height as f32).max(0.0);
             let cu = (u.max(0.0) as usize).min(self.width - 1);
             let cv = (v.max(0.0) as usize).min(self.height - 1);
-            return (self.dist[cv * self.width + cu] + du + dv) * metres_per_cell;
+            let border = self.dist[cv * self.width + cu];
+            if border == 0.0 {
+                return 0.0;
+            }
+            return (border + du + dv) * metres_per_cell;
         }
         let idx = v as usize * self.width + u as usize;
         let d = self.dist[idx];
@@ -1031,6 +1040,31 @@ mod tests {
         }
         .validate()
         .is_err());
+    }
+
+    #[test]
+    fn beyond_the_image_border_the_person_reaches_nothing_is_penalised() {
+        // A 40 x 30 image; the person fills columns 30.. (cut by the right
+        // border) of rows 5..25, at 2 m.
+        let k = Intrinsics::centered(40, 30, 40.0);
+        let mut pixels = Vec::new();
+        let mut points = Vec::new();
+        for v in 5..25u32 {
+            for u in 30..40u32 {
+                pixels.push((u, v));
+                points.push(k.back_project(f64::from(u), f64::from(v), 2.0));
+            }
+        }
+        let sil = Silhouette::new(&k, &pixels, &points, 1).unwrap();
+        let at = |u: f64, v: f64| k.back_project(u, v, 2.05);
+        // Inside the person, behind the surface: free.
+        assert_eq!(sil.penalty(at(35.0, 15.0), 0.05), 0.0);
+        // Beside the person, in the picture: penalised.
+        assert!(sil.penalty(at(20.0, 15.0), 0.05) > 0.2);
+        // Out of the picture to the right, where the person is cut: free.
+        assert_eq!(sil.penalty(at(45.0, 15.0), 0.05), 0.0);
+        // Out of the picture at the top, where the person is not: penalised.
+        assert!(sil.penalty(at(35.0, -5.0), 0.05) > 0.2);
     }
 
     #[test]
