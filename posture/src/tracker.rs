@@ -113,6 +113,13 @@ pub struct TrackerParams {
     /// applies; afterwards (a person who left and came back) every heading
     /// is searched.
     pub heading_memory: usize,
+    /// Weight of the motion prior: each stage's cost gains this times the
+    /// mean over its parameters of `(change from the prediction / search
+    /// spread)^2`, a Gaussian prior on the frame-to-frame change (the MAP
+    /// reading of tracking). Where the fitness cannot tell poses apart (a
+    /// limb against the trunk, the trunk's heading) it keeps the pose from
+    /// wandering. 0 disables it.
+    pub motion_prior: f32,
     /// Passes of the staged search per frame (trunk, then each limb); a
     /// second pass, with half the spreads, refits the trunk with the limbs
     /// where they now are.
@@ -149,6 +156,7 @@ impl Default for TrackerParams {
             heading_window_deg: 60.0,
             heading_memory: 30,
             refine_passes: 2,
+            motion_prior: 0.01,
             min_nodes: 20,
             tpose_init: true,
             seed: 0x5eed,
@@ -196,6 +204,7 @@ impl TrackerParams {
         for (name, v) in [
             ("limit_margin_deg", self.limit_margin_deg),
             ("velocity_damping", self.velocity_damping),
+            ("motion_prior", self.motion_prior),
         ] {
             if !v.is_finite() || v < 0.0 {
                 return Err(Error::InvalidParameter {
@@ -268,6 +277,29 @@ struct PoseProblem<'a> {
     points: Vec<Vec3>,
     /// The fixed part of the cost when only a limb moves.
     partial: Option<PartialBase>,
+    /// The motion prior, when the stage has one.
+    prior: Option<MotionPrior>,
+}
+
+/// A Gaussian prior on the change from a stage's starting point (see
+/// [`TrackerParams::motion_prior`]).
+#[derive(Debug, Clone)]
+struct MotionPrior {
+    centre: Vec<f64>,
+    inv_spread: Vec<f64>,
+    weight: f64,
+}
+
+impl MotionPrior {
+    fn cost(&self, x: &[f64]) -> f32 {
+        let sum: f64 = x
+            .iter()
+            .zip(&self.centre)
+            .zip(&self.inv_spread)
+            .map(|((a, c), k)| ((a - c) * k).powi(2))
+            .sum();
+        (self.weight * sum / x.len().max(1) as f64) as f32
+    }
 }
 
 impl PoseProblem<'_> {
@@ -281,24 +313,26 @@ impl PoseProblem<'_> {
         let (q, root, lengths) = split(&full, &self.base_lengths);
         self.body
             .points(&q, &lengths, &root, &mut self.fk, &mut self.points);
-        match &self.partial {
-            Some(base) => cost_partial(
-                self.fitness,
-                self.height,
-                &self.points,
-                self.ev,
-                &mut self.scratch,
-                base,
-            ),
-            None => cost(
-                self.fitness,
-                self.body,
-                self.height,
-                &self.points,
-                self.ev,
-                &mut self.scratch,
-            ),
-        }
+        let prior = self.prior.as_ref().map_or(0.0, |p| p.cost(x));
+        prior
+            + match &self.partial {
+                Some(base) => cost_partial(
+                    self.fitness,
+                    self.height,
+                    &self.points,
+                    self.ev,
+                    &mut self.scratch,
+                    base,
+                ),
+                None => cost(
+                    self.fitness,
+                    self.body,
+                    self.height,
+                    &self.points,
+                    self.ev,
+                    &mut self.scratch,
+                ),
+            }
     }
 }
 
@@ -325,6 +359,7 @@ impl Problem for PoseProblem<'_> {
             fk: Vec::new(),
             points: vec![Vec3::ZERO; self.body.point_count()],
             partial: self.partial.clone(),
+            prior: self.prior.clone(),
         };
         f64::from(me.eval(x))
     }
@@ -683,6 +718,11 @@ impl Tracker {
                 best_cost = c;
             }
         }
+        if self.params.motion_prior > 0.0 {
+            // The stages' costs include the prior; report the fitness alone.
+            best_cost = self.fitness_of(ev, &best);
+            total += 1;
+        }
         let status = if best_cost > self.params.lost_cost {
             TrackStatus::Lost
         } else {
@@ -794,6 +834,17 @@ impl Tracker {
             fk: Vec::new(),
             points: vec![Vec3::ZERO; self.body.point_count()],
             partial,
+            // The initial step and the fresh searches have no prediction.
+            prior: match (which, spread) {
+                (Stage::Body | Stage::Limb(_), Some(s)) if self.params.motion_prior > 0.0 => {
+                    Some(MotionPrior {
+                        centre: centre.clone(),
+                        inv_spread: s.iter().map(|v| 1.0 / v.max(1e-9)).collect(),
+                        weight: f64::from(self.params.motion_prior),
+                    })
+                }
+                _ => None,
+            },
         };
         let pso = match which {
             Stage::Init => &self.init_pso,
@@ -830,6 +881,22 @@ impl Tracker {
             }
         }
         Ok((best, result.evaluations, result.best_cost as f32))
+    }
+
+    /// The fitness of a full parameter vector.
+    fn fitness_of(&self, ev: &Evidence, full: &[f32; FULL]) -> f32 {
+        let (q, root, lengths) = split(full, &self.base_lengths);
+        let mut fk = Vec::new();
+        let mut points = vec![Vec3::ZERO; self.body.point_count()];
+        self.body.points(&q, &lengths, &root, &mut fk, &mut points);
+        cost(
+            &self.params.fitness,
+            &self.body,
+            self.height,
+            &points,
+            ev,
+            &mut Scratch::default(),
+        )
     }
 
     fn make_fit(

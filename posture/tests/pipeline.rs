@@ -160,6 +160,10 @@ fn invalid_tracker_settings_are_rejected() {
             particles: 0,
             ..TrackerParams::default()
         },
+        TrackerParams {
+            motion_prior: f32::INFINITY,
+            ..TrackerParams::default()
+        },
     ];
     for p in bad {
         assert!(
