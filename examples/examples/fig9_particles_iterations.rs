@@ -187,12 +187,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         };
         sheet.plot(r, |a| curves(a, title, unit, &points, m))?;
     }
+    let defaults = posture::TrackerParams::default();
     sheet.text(
         gap as i32,
         height as i32 - 26,
         &format!(
-            "Whole pipeline per frame. Each limb search (12 particles x 12 iterations), the T-pose \
-             initial step and the recovery searches are unchanged; {seeds} tracker seeds per setting."
+            "Whole pipeline per frame ({passes} refine passes). Each limb search ({lp} particles x \
+             {li} iterations), the T-pose initial step and the recovery searches are unchanged; \
+             {seeds} tracker seeds per setting.",
+            passes = defaults.refine_passes,
+            lp = defaults.limb_particles,
+            li = defaults.limb_iterations,
         ),
         13.0,
         [80, 80, 80],

@@ -5,9 +5,15 @@
 //! 20 angles and the root pose around the previous frame's solution.
 //!
 //! Beyond the paper: the prediction centre extrapolates the last two frames
-//! (damped constant velocity), the link lengths are searched as scale factors
-//! of an average adult of the observed height (so they stay anthropometric),
-//! a fit whose cost stays high is declared lost, and a lost person is found
+//! (damped constant velocity); each frame is searched in stages (root, trunk
+//! and head, then each limb) and the stages run twice; a weak Gaussian prior
+//! on the change from the prediction keeps poses the fitness cannot tell
+//! apart from wandering; the link lengths are searched as scale factors of
+//! an average adult of the observed height (joint-centre widths for the
+//! shoulders and hips, so they stay anthropometric); a fit whose cost is high
+//! (absolutely, or against the running mean) also gets a fresh search from a
+//! standing pose, within a heading window around the last trusted heading; a
+//! fit whose cost stays high is declared lost, and a lost person is found
 //! again from a standing pose without needing a T-pose.
 
 use glam::{Vec3, Vec3A};

@@ -1,0 +1,213 @@
+//! Tracks one sequence folder with tracker and fitness settings overridden
+//! from the command line, and prints one line with the accuracy and the
+//! median time per frame: the tool behind the "what each change measured"
+//! tables of `benches/BENCHMARKS.md` (run over several clips and seeds by
+//! `benches/scripts/sweep.sh`).
+//!
+//! ```text
+//! cargo run --release -p posture-examples --example tracker_sweep -- \
+//!     <sequence-dir> [--skip 30] [--verbose] [name=value ...]
+//! ```
+//!
+//! `name=value` sets one field of `PipelineParams` (see `--help` for the
+//! names); `--verbose` prints one line per frame on stderr (status, cost,
+//! nodes, mean joint error, the error with left and right swapped).
+
+use std::path::Path;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use posture::eval::Accuracy;
+use posture::fitness::{FitnessForm, NodeWeighting};
+use posture::{Joint, Pipeline, PipelineParams, Sequence};
+
+/// The settings that can be overridden, with a one-line meaning each.
+const NAMES: &[(&str, &str)] = &[
+    ("seed", "tracker seed"),
+    ("particles", "prediction step: trunk stage particles"),
+    ("iterations", "prediction step: trunk stage iterations"),
+    ("limb_particles", "prediction step: particles per limb"),
+    ("limb_iterations", "prediction step: iterations per limb"),
+    ("refine_passes", "passes of trunk-then-limbs per frame"),
+    ("angle_spread_deg", "search spread of each angle"),
+    ("rotation_spread_deg", "search spread of the root rotations"),
+    (
+        "translation_spread",
+        "search spread of the root position (m)",
+    ),
+    (
+        "velocity_damping",
+        "share of the last change added to the prediction",
+    ),
+    (
+        "motion_prior",
+        "weight of the prior on the change from the prediction",
+    ),
+    ("recover_cost", "absolute cost that triggers a fresh search"),
+    (
+        "recover_ratio",
+        "cost / running mean that triggers a fresh search",
+    ),
+    ("lost_cost", "cost above which the fit is lost"),
+    ("heading_window_deg", "heading range of a fresh search"),
+    ("sigma", "fitness sigma (m)"),
+    ("tau", "fitness tau"),
+    ("cutoff", "fitness K (m)"),
+    ("coverage_weight", "weight of the coverage term"),
+    ("collision_weight", "weight of the collision term"),
+    ("form", "fitness form: literal, axis or surface"),
+    ("weighting", "node weights: uniform, degree or inverse"),
+    ("max_nodes", "GNG node cap"),
+    ("signals_per_frame", "GNG signals per frame"),
+];
+
+fn set(p: &mut PipelineParams, name: &str, value: &str) -> Result<(), String> {
+    let f = || {
+        value
+            .parse::<f32>()
+            .map_err(|e| format!("{name}={value}: {e}"))
+    };
+    let u = || {
+        value
+            .parse::<usize>()
+            .map_err(|e| format!("{name}={value}: {e}"))
+    };
+    let t = &mut p.tracker;
+    match name {
+        "seed" => t.seed = value.parse().map_err(|e| format!("{name}={value}: {e}"))?,
+        "particles" => t.particles = u()?,
+        "iterations" => t.iterations = u()?,
+        "limb_particles" => t.limb_particles = u()?,
+        "limb_iterations" => t.limb_iterations = u()?,
+        "refine_passes" => t.refine_passes = u()?,
+        "angle_spread_deg" => t.angle_spread_deg = f()?,
+        "rotation_spread_deg" => t.rotation_spread_deg = f()?,
+        "translation_spread" => t.translation_spread = f()?,
+        "velocity_damping" => t.velocity_damping = f()?,
+        "motion_prior" => t.motion_prior = f()?,
+        "recover_cost" => t.recover_cost = f()?,
+        "recover_ratio" => t.recover_ratio = f()?,
+        "lost_cost" => t.lost_cost = f()?,
+        "heading_window_deg" => t.heading_window_deg = f()?,
+        "sigma" => t.fitness.sigma = f()?,
+        "tau" => t.fitness.tau = f()?,
+        "cutoff" => t.fitness.cutoff = f()?,
+        "coverage_weight" => t.fitness.coverage_weight = f()?,
+        "collision_weight" => t.fitness.collision_weight = f()?,
+        "form" => {
+            t.fitness.form = match value {
+                "literal" => FitnessForm::Literal,
+                "axis" => FitnessForm::Axis,
+                "surface" => FitnessForm::Surface,
+                _ => return Err(format!("form={value}: literal, axis or surface")),
+            }
+        }
+        "weighting" => {
+            t.fitness.weighting = match value {
+                "uniform" => NodeWeighting::Uniform,
+                "degree" => NodeWeighting::Degree,
+                "inverse" => NodeWeighting::InverseDegree,
+                _ => return Err(format!("weighting={value}: uniform, degree or inverse")),
+            }
+        }
+        "max_nodes" => p.gng.max_nodes = u()?,
+        "signals_per_frame" => p.signals_per_frame = u()?,
+        _ => return Err(format!("unknown setting {name:?} (see --help)")),
+    }
+    Ok(())
+}
+
+/// Mean error over the scored joints of one frame, the estimate's joints
+/// looked up through `map` (identity, or left-right swapped).
+fn mean_error(
+    s: &posture::Skeleton,
+    truth: &posture::JointSet,
+    map: impl Fn(Joint) -> Joint,
+) -> Option<f32> {
+    let errs: Vec<f32> = Joint::SCORED
+        .iter()
+        .filter_map(|&j| truth.get(j).map(|t| s.get(map(j)).distance(t)))
+        .collect();
+    (!errs.is_empty()).then(|| errs.iter().sum::<f32>() / errs.len() as f32)
+}
+
+fn run() -> Result<(), String> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.is_empty() || args.iter().any(|a| a == "-h" || a == "--help") {
+        println!("usage: tracker_sweep <sequence-dir> [--skip N] [--verbose] [name=value ...]");
+        for (n, what) in NAMES {
+            println!("  {n:<20} {what}");
+        }
+        return Ok(());
+    }
+    let mut params = PipelineParams::default();
+    let mut skip = 30usize;
+    let mut verbose = false;
+    let mut dir = None;
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        if a == "--verbose" {
+            verbose = true;
+        } else if a == "--skip" {
+            let v = it.next().ok_or("--skip needs a value")?;
+            skip = v.parse().map_err(|e| format!("--skip {v}: {e}"))?;
+        } else if let Some((n, v)) = a.split_once('=') {
+            set(&mut params, n, v)?;
+        } else if dir.is_none() {
+            dir = Some(a.clone());
+        } else {
+            return Err(format!("unexpected argument {a:?}"));
+        }
+    }
+    let dir = dir.ok_or("no sequence folder given")?;
+    let seq = Sequence::open(Path::new(&dir)).map_err(|e| e.to_string())?;
+    let truth = seq
+        .ground_truth()
+        .ok_or_else(|| format!("{dir}: no joints.csv to score against"))?
+        .to_vec();
+    let mut pipeline = Pipeline::for_sequence(&seq, params).map_err(|e| e.to_string())?;
+    let mut acc = Accuracy::default();
+    let mut ms = Vec::with_capacity(seq.frame_count());
+    for (i, t) in truth.iter().enumerate().take(seq.frame_count()) {
+        let depth = seq.read_frame(i).map_err(|e| e.to_string())?;
+        let start = Instant::now();
+        let out = pipeline.process(&depth).map_err(|e| e.to_string())?;
+        ms.push(start.elapsed().as_secs_f64() * 1e3);
+        if i >= skip {
+            acc.add(out.skeleton.as_ref(), t);
+        }
+        if verbose {
+            let err = out.skeleton.as_ref().and_then(|s| mean_error(s, t, |j| j));
+            let swapped = out
+                .skeleton
+                .as_ref()
+                .and_then(|s| mean_error(s, t, Joint::mirrored));
+            let cm = |v: Option<f32>| v.map_or("-".into(), |v| format!("{:.1}", v * 100.0));
+            eprintln!(
+                "frame {i} {:?} cost {:.3} nodes {} error_cm {} swapped_cm {}",
+                out.status,
+                out.fitness,
+                out.nodes,
+                cm(err),
+                cm(swapped)
+            );
+        }
+    }
+    println!(
+        "{dir} mpjpe_cm {:.2} pck10 {:.3} ms_median {:.2}",
+        acc.mpjpe().unwrap_or(f64::NAN) * 100.0,
+        acc.pck().unwrap_or(f64::NAN),
+        posture::run::quantile(&ms, 0.5)
+    );
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("tracker_sweep: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
