@@ -560,14 +560,7 @@ mod tests {
     fn leaving_the_picture_drops_a_fall_in_progress() {
         // The same fast descent as `lost_during_a_fall_raises_it`, but the
         // person is cut by the image border before vanishing.
-        let mut d = FallDetector::new(FallParams::default()).unwrap();
-        for f in 0..30 {
-            assert!(d.update(f, &cloud(1.7)).is_none());
-        }
-        for f in 30..40 {
-            assert!(d.update(f, &cloud(1.7 - 0.08 * (f - 29) as f32)).is_none());
-        }
-        assert!(d.in_progress());
+        let mut d = descending_at_frame_40();
         d.out_of_view(40);
         assert!(!d.in_progress());
         d.out_of_view(40); // not after the previous frame: ignored
@@ -590,17 +583,24 @@ mod tests {
         );
     }
 
-    #[test]
-    fn lost_during_a_fall_raises_it() {
+    /// A detector that saw a person stand for 30 frames, then the top drop
+    /// at 2.4 m/s for 10 frames (a fall in progress at frame 40).
+    fn descending_at_frame_40() -> FallDetector {
         let mut d = FallDetector::new(FallParams::default()).unwrap();
         for f in 0..30 {
             assert!(d.update(f, &cloud(1.7)).is_none());
         }
-        // 2.4 m/s down for 10 frames, then nothing is seen
         for f in 30..40 {
             assert!(d.update(f, &cloud(1.7 - 0.08 * (f - 29) as f32)).is_none());
         }
         assert!(d.in_progress());
+        d
+    }
+
+    #[test]
+    fn lost_during_a_fall_raises_it() {
+        // A fast descent, then nothing is seen.
+        let mut d = descending_at_frame_40();
         let mut event = None;
         for f in 40..60 {
             if let Some(e) = d.update(f, &Observation::default()) {
