@@ -176,3 +176,31 @@ fn invalid_tracker_settings_are_rejected() {
     }
     assert!(Tracker::new(TrackerParams::default(), glam::Vec3::ZERO).is_err());
 }
+
+#[test]
+fn follows_the_walk_after_the_t_pose() {
+    // 70 frames of the bundled walk: the T-pose, its blend, then 40 frames
+    // of walking, scored after the blend, for two tracker seeds.
+    let scene = scene(70, 2);
+    let mut means = Vec::new();
+    for seed in [21, 22] {
+        let mut p = pipeline(&scene, seed);
+        let mut errors = Vec::new();
+        for i in 0..scene.frame_count() {
+            let f = scene.render(i).unwrap();
+            let out = p.process(&f.depth).unwrap();
+            if i >= 30 {
+                errors.push(frame_error(&out, &f.joints));
+            }
+        }
+        means.push(errors.iter().sum::<f32>() / errors.len() as f32);
+    }
+    eprintln!("mean joint error per seed (m): {means:?}");
+    let mean = means.iter().sum::<f32>() / means.len() as f32;
+    // measured 7-10 cm over seeds (benches/BENCHMARKS.md, fig9 and
+    // accuracy); session 1's tracker, which lost limbs, made 12-19 cm
+    assert!(
+        mean < 0.12,
+        "mean joint error {mean} m over seeds {means:?}"
+    );
+}
