@@ -89,7 +89,7 @@ pub struct FrameOutput {
     pub nodes: usize,
     /// Fitness evaluations spent.
     pub evaluations: usize,
-    /// The person reaches the left, right or top border of the image (see
+    /// The person reaches the left or right border of the image (see
     /// [`Foreground::touches_border`]), so part of the body may be out of
     /// view and the skeleton is a guess for that part. Always false for
     /// [`Pipeline::process_cloud`].

@@ -713,11 +713,15 @@ fn a_person_cut_by_the_image_border_is_reported() {
     let right = extract(Block::person(1.9, 2.5));
     assert!(!right.is_empty());
     assert!(right.touches_border(W, 2));
-    // So close that the head leaves the top of the picture.
+    // Half out of the left side.
+    let left = extract(Block::person(-1.9, 2.5));
+    assert!(!left.is_empty());
+    assert!(left.touches_border(W, 2));
+    // The top and bottom edges do not count: a head or feet cut off by a
+    // close camera stay "in view".
     let near = extract(Block::person(0.0, 0.8));
-    assert!(!near.is_empty());
-    assert!(near.touches_border(W, 2));
-    // The bottom edge does not count: feet cut off stay "in view".
+    assert!(near.pixels.iter().any(|&(_, v)| v <= 2));
+    assert!(!near.touches_border(W, 2));
     // (At 1.5 m the lowest rows of the picture see the legs, not the floor.)
     let feet_cut = extract(Block::person(0.1, 1.5));
     assert!(feet_cut.pixels.iter().any(|&(_, v)| v + 3 >= H));

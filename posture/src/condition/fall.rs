@@ -411,13 +411,14 @@ impl FallDetector {
         event
     }
 
-    /// The person is only partly in the picture at `frame` (cut by the image
-    /// border, see [`crate::FrameOutput::truncated`]): neither the
+    /// The person is only partly in the picture at `frame` (cut by its left
+    /// or right border, see [`crate::FrameOutput::truncated`]): neither the
     /// skeleton's nor the cloud's heights mean anything then (someone
     /// walking out of the picture looks like a fast drop), so nothing is
     /// judged. A fall in progress is dropped rather than confirmed, and both
     /// sources start afresh once the person is wholly in view. The cost: a
-    /// fall that ends with the person partly out of the picture is missed.
+    /// fall that ends with the person partly out of the picture at a side is
+    /// missed.
     pub fn out_of_view(&mut self, frame: usize) {
         if self.last_frame.is_some_and(|last| frame <= last) {
             return;

@@ -32,16 +32,19 @@ impl Foreground {
         self.points.is_empty()
     }
 
-    /// Whether the kept person reaches the left, right or top edge of a
-    /// `width x height` image (within `margin` pixels): part of the body is
-    /// then likely out of the picture. The bottom edge is not counted: a
-    /// camera close to the person often cuts the feet, and someone lying on
-    /// the floor near the camera reaches it too.
+    /// Whether the kept person reaches the left or right edge of an image
+    /// `width` pixels wide (within `margin` pixels): part of the body is then
+    /// likely out of the picture at the side, as when someone walks out of
+    /// view. The top and bottom edges are not counted: a camera close to the
+    /// person often cuts the head or the feet, and the heights that matter
+    /// for a fall (the top of the body coming down to the floor) are still
+    /// measured then; someone lying on the floor near the camera reaches the
+    /// bottom edge too.
     #[must_use]
     pub fn touches_border(&self, width: u32, margin: u32) -> bool {
         self.pixels
             .iter()
-            .any(|&(u, v)| u <= margin || u.saturating_add(margin + 1) >= width || v <= margin)
+            .any(|&(u, _)| u <= margin || u.saturating_add(margin + 1) >= width)
     }
 }
 
