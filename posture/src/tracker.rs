@@ -119,10 +119,13 @@ pub struct TrackerParams {
     /// applies; afterwards (a person who left and came back) every heading
     /// is searched.
     pub heading_memory: usize,
-    /// Weight of the motion prior: each stage's cost gains this times the
-    /// mean over its parameters of `(change from the prediction / search
-    /// spread)^2`, a Gaussian prior on the frame-to-frame change (the MAP
-    /// reading of tracking). Where the fitness cannot tell poses apart (a
+    /// Weight of the motion prior: each stage's cost in the prediction step
+    /// gains this times the mean over its parameters of `(change from the
+    /// stage's starting point / search spread)^2`, a Gaussian prior on the
+    /// frame-to-frame change (the MAP reading of tracking); the initial step
+    /// and the root and trunk stages of a fresh search from a standing pose
+    /// have none (its limb stages, with three times the spreads, a weaker
+    /// one). Where the fitness cannot tell poses apart (a
     /// limb against the trunk, the trunk's heading) it keeps the pose from
     /// wandering. 0 disables it.
     pub motion_prior: f32,
