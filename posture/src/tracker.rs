@@ -122,10 +122,10 @@ pub struct TrackerParams {
     /// Weight of the motion prior: each stage's cost in the prediction step
     /// gains this times the mean over its parameters of `(change from the
     /// stage's starting point / search spread)^2`, a Gaussian prior on the
-    /// frame-to-frame change (the MAP reading of tracking); the initial step
-    /// and the root and trunk stages of a fresh search from a standing pose
-    /// have none (its limb stages, with three times the spreads, a weaker
-    /// one). Where the fitness cannot tell poses apart (a
+    /// frame-to-frame change (the MAP reading of tracking). The initial step
+    /// and the first root-and-trunk stage of a fresh search from a standing
+    /// pose have none; the fresh search's later stages search wider, so
+    /// theirs is weaker. Where the fitness cannot tell poses apart (a
     /// limb against the trunk, the trunk's heading) it keeps the pose from
     /// wandering. 0 disables it.
     pub motion_prior: f32,
