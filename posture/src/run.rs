@@ -107,19 +107,21 @@ pub fn track_sequence(
             (Some(s), Some(f)) => params.rules.classify(s, f).label,
             _ => Label::Other,
         };
-        let cloud = match (pipeline.last_foreground(), floor.as_ref()) {
-            (Some(fg), Some(f)) => CloudSummary::from_points(&fg.points, f),
-            _ => None,
-        };
-        let obs = Observation {
-            skeleton: tracked,
-            cloud,
-            floor,
-        };
         if out.truncated {
             detector.out_of_view(i);
-        } else if let Some(ev) = detector.update(i, &obs) {
-            falls.push(ev);
+        } else {
+            let cloud = match (pipeline.last_foreground(), floor.as_ref()) {
+                (Some(fg), Some(f)) => CloudSummary::from_points(&fg.points, f),
+                _ => None,
+            };
+            let obs = Observation {
+                skeleton: tracked,
+                cloud,
+                floor,
+            };
+            if let Some(ev) = detector.update(i, &obs) {
+                falls.push(ev);
+            }
         }
         frame_ms.push(t.elapsed().as_secs_f64() * 1e3);
         frames.push(out);

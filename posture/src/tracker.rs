@@ -814,10 +814,7 @@ impl Tracker {
         let bounds = Bounds::new(lo, hi)?;
         let partial = match which {
             Stage::Limb(li) if self.params.fitness.form != FitnessForm::Literal => {
-                let (q, root, lengths) = split(template, &self.base_lengths);
-                let mut fk = Vec::new();
-                let mut pts = vec![Vec3::ZERO; self.body.point_count()];
-                self.body.points(&q, &lengths, &root, &mut fk, &mut pts);
+                let pts = self.points_of(template);
                 let moving = self.body.limb_links(li);
                 Some(PartialBase::new(
                     &self.params.fitness,
@@ -894,10 +891,7 @@ impl Tracker {
 
     /// The fitness of a full parameter vector.
     fn fitness_of(&self, ev: &Evidence, full: &[f32; FULL]) -> f32 {
-        let (q, root, lengths) = split(full, &self.base_lengths);
-        let mut fk = Vec::new();
-        let mut points = vec![Vec3::ZERO; self.body.point_count()];
-        self.body.points(&q, &lengths, &root, &mut fk, &mut points);
+        let points = self.points_of(full);
         cost(
             &self.params.fitness,
             &self.body,
@@ -908,6 +902,16 @@ impl Tracker {
         )
     }
 
+    /// The fitted points (see [`BodyModel::points`]) of a full parameter
+    /// vector.
+    fn points_of(&self, full: &[f32; FULL]) -> Vec<Vec3> {
+        let (q, root, lengths) = split(full, &self.base_lengths);
+        let mut fk = Vec::new();
+        let mut points = vec![Vec3::ZERO; self.body.point_count()];
+        self.body.points(&q, &lengths, &root, &mut fk, &mut points);
+        points
+    }
+
     fn make_fit(
         &self,
         status: TrackStatus,
@@ -916,10 +920,7 @@ impl Tracker {
         evaluations: usize,
     ) -> Fit {
         let (angles, root, lengths) = split(full, &self.base_lengths);
-        let mut fk = Vec::new();
-        let mut points = vec![Vec3::ZERO; self.body.point_count()];
-        self.body
-            .points(&angles, &lengths, &root, &mut fk, &mut points);
+        let points = self.points_of(full);
         Fit {
             status,
             angles,

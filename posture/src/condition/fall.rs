@@ -423,10 +423,16 @@ impl FallDetector {
         if self.last_frame.is_some_and(|last| frame <= last) {
             return;
         }
+        self.forget();
         self.last_frame = Some(frame);
-        self.last_observed = None;
+    }
+
+    /// Both sources back to their first state, nothing seen.
+    fn forget(&mut self) {
         self.skeleton = Track::new(FallSource::Skeleton);
         self.cloud = Track::new(FallSource::Cloud);
+        self.last_frame = None;
+        self.last_observed = None;
     }
 
     /// Ends the recording: a fall still in progress (fast descent seen, not
@@ -435,10 +441,7 @@ impl FallDetector {
     pub fn finish(&mut self) -> Option<FallEvent> {
         let frame = self.last_frame?;
         let event = self.earliest_pending(frame, FallConfirmation::EndOfStream);
-        self.skeleton = Track::new(FallSource::Skeleton);
-        self.cloud = Track::new(FallSource::Cloud);
-        self.last_frame = None;
-        self.last_observed = None;
+        self.forget();
         event
     }
 
