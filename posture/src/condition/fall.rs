@@ -60,9 +60,14 @@ pub struct FallParams {
     /// the top up to about 0.9 m, has the centroid at 0.35–0.45 m; lying on a
     /// bed puts it at 0.6 m or more.
     pub lying_max_centroid: f32,
-    /// Time on the floor, not rising, that confirms a fall (default 0.1 s:
-    /// with 0.3 s, falls taking over 0.7 s to reach the floor were alerted
-    /// later than 1 s after their onset).
+    /// Time on the floor, not rising, that confirms a fall, beyond the one
+    /// frame after the body is first seen down (default 0: the body counts
+    /// as down when two of the last three frames are, so one low frame
+    /// cannot raise it). Falls from standing take up to about 1 s to reach
+    /// the floor, so any wait here puts the slow ones past 1 s from onset
+    /// (`fall_eval`: with 0.1 s, a 1 s tip-over was alerted at 1.03 s); a
+    /// longer time trades later alerts for fewer alarms on someone who drops
+    /// fast to the floor and gets straight up.
     pub confirm_time_s: f32,
     /// Upward speed of the top that counts as getting up: such frames do not
     /// count towards the confirmation (default 0.3 m/s).
@@ -75,6 +80,14 @@ pub struct FallParams {
     /// the skeleton to count as plausible, when both are given (default 0.6
     /// m: an arm raised above the head, or a knee above a lying head).
     pub skeleton_cloud_tolerance: f32,
+    /// Least downward speed of the cloud's top, over the last
+    /// `velocity_window_s`, for the skeleton to start a fall when there is a
+    /// cloud (default 1.3 m/s, Bourke et al.'s trunk threshold). A tracker
+    /// that jumps (a wrong fit replaced by a right one) moves the head
+    /// faster than the body moved; the cloud's top is measured, not fitted,
+    /// and in a fall it descends at 3-6 m/s. Without a cloud the skeleton
+    /// needs no backing.
+    pub skeleton_backing_speed: f32,
     /// The posture rules; a skeleton labelled [`Label::Lying`] is on the floor.
     pub rules: PostureRules,
 }
@@ -94,10 +107,11 @@ impl Default for FallParams {
             near_floor_centroid: 0.35,
             lying_aspect: 1.5,
             lying_max_centroid: 0.5,
-            confirm_time_s: 0.1,
+            confirm_time_s: 0.0,
             rise_speed: 0.3,
             lost_time_s: 0.5,
             skeleton_cloud_tolerance: 0.6,
+            skeleton_backing_speed: 1.3,
             rules: PostureRules::default(),
         }
     }
@@ -122,6 +136,7 @@ impl FallParams {
             ("rise_speed", self.rise_speed),
             ("lost_time_s", self.lost_time_s),
             ("skeleton_cloud_tolerance", self.skeleton_cloud_tolerance),
+            ("skeleton_backing_speed", self.skeleton_backing_speed),
         ];
         for (name, v) in positive {
             if !(v.is_finite() && v > 0.0) {
@@ -263,7 +278,10 @@ pub struct FallEvent {
 ///
 /// The skeleton and the cloud feed two such machines; the first to confirm
 /// raises the event, so a tracker that loses the person during the fall (the
-/// usual failure) is covered by the cloud. A skeleton is used only when it
+/// usual failure) is covered by the cloud. Where there is a cloud, the
+/// skeleton starts a descent only while the cloud's top is also coming down
+/// at [`FallParams::skeleton_backing_speed`]: a tracker that jumps from a
+/// wrong fit to a right one moves the head faster than the person moved. A skeleton is used only when it
 /// is plausible (finite, a sane stature, inside the height range, and near
 /// the cloud's top when there is one). When both sources are lost for
 /// [`FallParams::lost_time_s`] during a fall in progress, the event is
@@ -273,10 +291,10 @@ pub struct FallEvent {
 ///
 /// Timing: the alert comes `confirm_time_s` after the body reaches the low
 /// zone, which the head enters about 0.1 s before impact. A fall from
-/// standing takes 0.5–1 s from onset to impact, so the default 0.3 s keeps
-/// the alert within about 1 s of onset for most falls; shorten it for earlier
-/// alerts at the price of alarms on someone who drops fast to the floor and
-/// gets straight up.
+/// standing takes 0.5–1 s from onset to impact, so the default keeps the
+/// alert within about 1 s of onset for most falls; a longer time gives
+/// fewer alarms on someone who drops fast to the floor and gets straight up,
+/// at the price of later alerts.
 ///
 /// # Example
 ///
@@ -394,16 +412,27 @@ impl FallDetector {
             return None;
         }
         self.last_observed = Some(frame);
-        let mut event = None;
-        for (track, sample) in [(&mut self.skeleton, skeleton), (&mut self.cloud, cloud)] {
-            match sample {
-                Some(s) => {
-                    let e = track.push(s, &self.params, &self.frames);
-                    event = event.or(e);
-                }
-                None => track.expire(frame, &self.frames),
+        // The cloud first: its speed backs the skeleton's descents.
+        let cloud_event = match cloud {
+            Some(s) => self.cloud.push(s, &self.params, &self.frames, true),
+            None => {
+                self.cloud.expire(frame, &self.frames);
+                None
             }
-        }
+        };
+        let backed = cloud.is_none()
+            || self
+                .cloud
+                .peak_speed_since(frame.saturating_sub(self.frames.velocity_window))
+                .is_none_or(|v| v >= self.params.skeleton_backing_speed);
+        let skeleton_event = match skeleton {
+            Some(s) => self.skeleton.push(s, &self.params, &self.frames, backed),
+            None => {
+                self.skeleton.expire(frame, &self.frames);
+                None
+            }
+        };
+        let event = skeleton_event.or(cloud_event);
         if event.is_some() {
             self.skeleton.reset_after_event(frame, &self.frames);
             self.cloud.reset_after_event(frame, &self.frames);

@@ -50,6 +50,8 @@ pub(crate) struct Track {
     armed: bool,
     /// While disarmed, the lowest top seen since the event.
     lowest_since_event: f32,
+    /// The downward speed computed at each recent sample (frame, m/s).
+    speeds: VecDeque<(usize, f32)>,
 }
 
 impl Track {
@@ -60,7 +62,18 @@ impl Track {
             phase: Phase::Idle,
             armed: true,
             lowest_since_event: f32::NEG_INFINITY,
+            speeds: VecDeque::new(),
         }
+    }
+
+    /// The highest downward speed computed at a sample from `since` on;
+    /// `None` when none was computed then (too few samples).
+    pub fn peak_speed_since(&self, since: usize) -> Option<f32> {
+        self.speeds
+            .iter()
+            .filter(|(f, _)| *f >= since)
+            .map(|(_, v)| *v)
+            .reduce(f32::max)
     }
 
     /// Whether a fall is in progress (a fast descent seen, not yet confirmed
@@ -128,8 +141,15 @@ impl Track {
     }
 
     /// Feeds one sample (frames strictly increasing); returns an event when a
-    /// fall is confirmed on the floor.
-    pub fn push(&mut self, s: Sample, p: &FallParams, n: &FrameCounts) -> Option<FallEvent> {
+    /// fall is confirmed on the floor. A new descent starts only when
+    /// `may_start` (another source can veto it).
+    pub fn push(
+        &mut self,
+        s: Sample,
+        p: &FallParams,
+        n: &FrameCounts,
+        may_start: bool,
+    ) -> Option<FallEvent> {
         if self
             .samples
             .back()
@@ -147,6 +167,16 @@ impl Track {
             self.samples.pop_front();
         }
         let speed = self.downward_speed(s.frame, n.velocity_window, p.fps);
+        if let Some(v) = speed {
+            self.speeds.push_back((s.frame, v));
+        }
+        while self
+            .speeds
+            .front()
+            .is_some_and(|(f, _)| f + n.history < s.frame)
+        {
+            self.speeds.pop_front();
+        }
         let low = self.robust_low();
         let top = self.robust_top();
         if !self.armed {
@@ -156,7 +186,7 @@ impl Track {
             }
         }
         if let Phase::Idle = self.phase {
-            if self.armed && speed.is_some_and(|v| v >= p.fall_speed) {
+            if may_start && self.armed && speed.is_some_and(|v| v >= p.fall_speed) {
                 let (onset, onset_top) = self.find_onset(s.frame, n, p.onset_tolerance);
                 self.phase = Phase::Descending {
                     onset,
@@ -405,7 +435,7 @@ mod tests {
         for (i, &top) in tops.iter().enumerate() {
             let frame = first + i;
             let low = top <= 0.6;
-            if let Some(e) = t.push(Sample { frame, top, low }, &p, &n) {
+            if let Some(e) = t.push(Sample { frame, top, low }, &p, &n, true) {
                 events.push(e.confirm_frame);
             }
         }

@@ -300,3 +300,40 @@ fn dropped_frames_do_not_hide_a_fall() {
         .collect();
     assert_one_timely_fall("with gaps", Feed::Both, &events, 30);
 }
+
+#[test]
+fn a_tracker_jump_during_a_slow_lowering_raises_nothing() {
+    // Lying down over 3 s; the tracked skeleton sticks for 10 frames
+    // halfway down, then snaps to where the body is: its head drops faster
+    // than the fall speed for a moment, while the cloud's top comes down at
+    // under 1 m/s. The same jump with no cloud is a fall to the skeleton's
+    // machine, which shows that the jump alone would raise one.
+    let scene = Scene::default();
+    let poses = motion(&STANDING, &SUPINE, 1.0, 3.0, 2.0, Profile::Smooth);
+    let stuck = 60..70;
+    let observe_jumpy = |i: usize| {
+        let mut obs = scene.observe(&poses[i]);
+        if stuck.contains(&i) {
+            obs.skeleton = scene.observe(&poses[stuck.start]).skeleton;
+        }
+        obs
+    };
+    for with_cloud in [true, false] {
+        let mut d = FallDetector::new(FallParams::default()).unwrap();
+        let mut events = Vec::new();
+        for i in 0..poses.len() {
+            let mut obs = observe_jumpy(i);
+            if !with_cloud {
+                obs.cloud = None;
+            }
+            events.extend(d.update(i, &obs));
+        }
+        events.extend(d.finish());
+        if with_cloud {
+            assert!(events.is_empty(), "{events:?}");
+        } else {
+            assert_eq!(events.len(), 1, "{events:?}");
+            assert_eq!(events[0].source, FallSource::Skeleton);
+        }
+    }
+}
