@@ -466,7 +466,10 @@ impl FallDetector {
 
     /// Ends the recording: a fall still in progress (fast descent seen, not
     /// yet confirmed or cleared) is reported as [`FallConfirmation::EndOfStream`]
-    /// at the last frame given. The detector then starts afresh.
+    /// at the last frame given, if the body is on the floor already or still
+    /// coming down at half [`FallParams::fall_speed`] or more (a descent
+    /// slowing down above the floor is the end of a bend as likely as a fall
+    /// cut short). The detector then starts afresh.
     pub fn finish(&mut self) -> Option<FallEvent> {
         let frame = self.last_frame?;
         let event = self.earliest_pending(frame, FallConfirmation::EndOfStream);
@@ -476,8 +479,10 @@ impl FallDetector {
 
     /// The pending event of the fall in progress with the earliest onset.
     fn earliest_pending(&self, frame: usize, confirmation: FallConfirmation) -> Option<FallEvent> {
-        let a = self.skeleton.pending_event(frame, confirmation);
-        let b = self.cloud.pending_event(frame, confirmation);
+        let a = self
+            .skeleton
+            .pending_event(frame, confirmation, &self.params);
+        let b = self.cloud.pending_event(frame, confirmation, &self.params);
         match (a, b) {
             (Some(a), Some(b)) => Some(if b.onset_frame < a.onset_frame { b } else { a }),
             (a, b) => a.or(b),

@@ -83,11 +83,34 @@ impl Track {
     }
 
     /// The event to report for the fall in progress, confirmed by something
-    /// other than the floor rule (the person lost, the stream ended).
-    pub fn pending_event(&self, frame: usize, confirmation: FallConfirmation) -> Option<FallEvent> {
-        let last_top = self.samples.back().map_or(f32::NAN, |s| s.top);
+    /// other than the floor rule (the person lost, the stream ended). At the
+    /// end of a recording, a descent that has not reached the floor counts
+    /// only while it is still fast (at least half the fall speed at the last
+    /// sample): one that is slowing down there is the end of a bend or a
+    /// squat as likely as a fall cut short.
+    pub fn pending_event(
+        &self,
+        frame: usize,
+        confirmation: FallConfirmation,
+        p: &FallParams,
+    ) -> Option<FallEvent> {
+        let last = self.samples.back();
+        let last_top = last.map_or(f32::NAN, |s| s.top);
+        let still_fast = || {
+            let last_speed = self
+                .speeds
+                .back()
+                .filter(|(f, _)| last.is_some_and(|s| s.frame == *f))
+                .map(|(_, v)| *v);
+            last_speed.is_some_and(|v| v >= 0.5 * p.fall_speed)
+        };
         let (onset, peak_speed, drop) = match self.phase {
             Phase::Idle => return None,
+            Phase::Descending { .. }
+                if confirmation == FallConfirmation::EndOfStream && !still_fast() =>
+            {
+                return None
+            }
             Phase::Descending {
                 onset,
                 onset_top,

@@ -337,3 +337,27 @@ fn a_tracker_jump_during_a_slow_lowering_raises_nothing() {
         }
     }
 }
+
+#[test]
+fn a_recording_that_ends_as_a_fast_bend_slows_reports_nothing() {
+    // A stoop fast enough to start a descent (the top comes down at over
+    // the fall speed), and the recording stops while the body is still
+    // settling above the floor: unlike a fall cut short, nothing is
+    // reported at the end.
+    let poses = motion(&STANDING, &STOOP, 1.0, 0.45, 0.0, Profile::Smooth);
+    let settle = poses.len() + 3;
+    let mut poses = poses;
+    poses.extend(std::iter::repeat_n(STOOP, 3));
+    let scene = Scene::default();
+    let mut d = FallDetector::new(FallParams::default()).unwrap();
+    let mut started = false;
+    for (i, p) in poses.iter().enumerate().take(settle) {
+        assert!(d.update(i, &scene.observe(p)).is_none(), "frame {i}");
+        started |= d.in_progress();
+    }
+    assert!(
+        started,
+        "the stoop should start a descent, or this tests nothing"
+    );
+    assert_eq!(d.finish(), None);
+}
