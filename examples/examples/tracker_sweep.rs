@@ -6,12 +6,14 @@
 //!
 //! ```text
 //! cargo run --release -p posture-examples --example tracker_sweep -- \
-//!     <sequence-dir> [--skip 30] [--verbose] [name=value ...]
+//!     <sequence-dir> [--skip 30] [--verbose] [--heights] [name=value ...]
 //! ```
 //!
 //! `name=value` sets one field of `PipelineParams` (see `--help` for the
 //! names); `--verbose` prints one line per frame on stderr (status, cost,
-//! nodes, mean joint error, the error with left and right swapped).
+//! nodes, mean joint error, the error with left and right swapped);
+//! `--heights` ends with each joint's mean height error above the floor
+//! (estimate minus truth, cm; a bias, where the mean error hides its sign).
 
 use std::path::Path;
 use std::process::ExitCode;
@@ -134,7 +136,7 @@ fn mean_error(
 fn run() -> Result<(), String> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     if args.is_empty() || args.iter().any(|a| a == "-h" || a == "--help") {
-        println!("usage: tracker_sweep <sequence-dir> [--skip N] [--verbose] [name=value ...]");
+        println!("usage: tracker_sweep <sequence-dir> [--skip N] [--verbose] [--heights] [name=value ...]");
         for (n, what) in NAMES {
             println!("  {n:<20} {what}");
         }
@@ -143,11 +145,14 @@ fn run() -> Result<(), String> {
     let mut params = PipelineParams::default();
     let mut skip = 30usize;
     let mut verbose = false;
+    let mut heights = false;
     let mut dir = None;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         if a == "--verbose" {
             verbose = true;
+        } else if a == "--heights" {
+            heights = true;
         } else if a == "--skip" {
             let v = it.next().ok_or("--skip needs a value")?;
             skip = v.parse().map_err(|e| format!("--skip {v}: {e}"))?;
@@ -167,6 +172,7 @@ fn run() -> Result<(), String> {
         .to_vec();
     let mut pipeline = Pipeline::for_sequence(&seq, params).map_err(|e| e.to_string())?;
     let mut acc = Accuracy::default();
+    let mut height_bias = [(0.0f64, 0usize); 15];
     let mut ms = Vec::with_capacity(seq.frame_count());
     for (i, t) in truth.iter().enumerate().take(seq.frame_count()) {
         let depth = seq.read_frame(i).map_err(|e| e.to_string())?;
@@ -175,6 +181,23 @@ fn run() -> Result<(), String> {
         ms.push(start.elapsed().as_secs_f64() * 1e3);
         if i >= skip {
             acc.add(out.skeleton.as_ref(), t);
+            if let (Some(s), Some(floor)) = (out.skeleton.as_ref(), pipeline.floor()) {
+                for (k, j) in Joint::SCORED.iter().enumerate() {
+                    if let Some(tj) = t.get(*j) {
+                        let d = floor.height(s.get(*j)) - floor.height(tj);
+                        height_bias[k].0 += f64::from(d);
+                        height_bias[k].1 += 1;
+                    }
+                }
+            }
+        }
+        if verbose && i == skip {
+            let t = pipeline.tracker();
+            eprintln!(
+                "height {:.3} lengths {:?}",
+                t.height(),
+                t.lengths().map(|l| (l * 1000.0).round() / 1000.0)
+            );
         }
         if verbose {
             let err = out.skeleton.as_ref().and_then(|s| mean_error(s, t, |j| j));
@@ -190,6 +213,15 @@ fn run() -> Result<(), String> {
                 out.nodes,
                 cm(err),
                 cm(swapped)
+            );
+        }
+    }
+    if heights {
+        for (j, (sum, n)) in Joint::SCORED.iter().zip(height_bias) {
+            eprintln!(
+                "{:?} height bias {:+.1} cm",
+                j,
+                100.0 * sum / n.max(1) as f64
             );
         }
     }
