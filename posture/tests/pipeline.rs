@@ -204,3 +204,37 @@ fn follows_the_walk_after_the_t_pose() {
         "mean joint error {mean} m over seeds {means:?}"
     );
 }
+
+#[test]
+fn finds_a_t_pose_seen_from_the_side_or_from_behind() {
+    // The initial step searches every heading: a person seen from their
+    // left, their right or from behind is found as such (a search around
+    // "facing the camera" gave 30 cm and more here), and their own left
+    // stays their left.
+    for yaw in [90.0, -90.0, 180.0] {
+        let cfg = RenderConfig {
+            max_frames: Some(4),
+            seed: 2,
+            camera: posture::synth::CameraPlacement {
+                yaw_deg: yaw,
+                ..posture::synth::CameraPlacement::default()
+            },
+            ..RenderConfig::default()
+        };
+        let scene = SyntheticScene::new(&bundled_clip(), &cfg).unwrap();
+        let mut p = pipeline(&scene, 5);
+        let mut worst = 0.0f32;
+        for i in 0..scene.frame_count() {
+            let f = scene.render(i).unwrap();
+            let out = p.process(&f.depth).unwrap();
+            assert!(
+                out.status.is_tracked(),
+                "yaw {yaw}, frame {i}: {:?}",
+                out.status
+            );
+            worst = worst.max(frame_error(&out, &f.joints));
+        }
+        // measured 3-6 cm; facing the wrong way is 20 cm and more
+        assert!(worst < 0.10, "yaw {yaw}: worst frame error {worst} m");
+    }
+}
