@@ -4,9 +4,9 @@
 //! with the angles fixed, then a *prediction step* per frame that searches the
 //! 20 angles and the root pose around the previous frame's solution.
 //!
-//! Beyond the paper: the initial step searches every heading (one search per
-//! quarter turn; the paper's person faces the camera), preferring the
-//! person facing the camera unless turned away fits clearly better; the
+//! Beyond the paper: the initial step searches the person facing the camera
+//! or showing either side to it (three searches; a person with their back
+//! to the camera is fitted facing it, left and right swapped); the
 //! prediction centre extrapolates the last two frames
 //! (damped constant velocity); each frame is searched in stages (root, trunk
 //! and head, then each limb) and the stages run twice; a weak Gaussian prior
@@ -54,19 +54,17 @@ enum Stage {
     Limb(usize),
 }
 
-/// Headings the initial step starts a search from (evenly spaced, the
-/// first facing the camera, the third turned away from it).
-const INIT_HEADINGS: usize = 4;
-
-/// In the initial step, a fit of the person turned away from the camera is
-/// kept over the fit facing it only when its cost is below this share of
-/// the facing fit's. Measured on rendered T-poses (`tracker_sweep`, 3
-/// seeds): seen from behind or from behind and to the side, the right
-/// (turned-away) fit costs 0.65-0.7 of the facing one; seen from the front,
-/// the wrong (turned-away) fit costs 1.2-1.7 times the right one, but at 5 m
-/// and looking down 10 degrees the two come within 10 %, and a plain
-/// minimum picked the wrong one for 3 seeds in 8.
-const BACK_FACING_MARGIN: f32 = 0.8;
+/// Headings (degrees from facing the camera, positive turning the person's
+/// front towards the image's left) the initial step searches around, each
+/// +-46 degrees: the person facing the camera or showing either side. A
+/// person turned away from the camera is not searched for: the fitness does
+/// not tell front from back. Measured on rendered T-poses (`tracker_sweep`,
+/// 3 seeds): seen from behind, the turned-away fit costs 0.65-0.7 of the
+/// facing one, but seen from the front by a camera 2.6 m high looking down
+/// 35 degrees, the (wrong) turned-away fit costs 0.67-0.72 of the right
+/// one too. The sides, by contrast, are clear: the wrong side costs 3-40
+/// times the right one.
+const INIT_HEADINGS: [f32; 3] = [0.0, 90.0, -90.0];
 
 /// Length slots that share one scale in the initial step: head (l1),
 /// shoulder width (l2), arm (l3, l4), torso and legs (l5, l7, l8), hip width
@@ -611,14 +609,12 @@ impl Tracker {
             for group in LENGTH_GROUPS {
                 free.push(group.iter().map(|&l| SCALES + l).collect());
             }
-            // The person may face any way: one search per quarter of the
-            // heading circle (each covers +-46 degrees). The fitness tells
-            // front from back less surely than from the sides, so a person
-            // turned away from the camera must be clearly better
-            // ([`BACK_FACING_MARGIN`]) than one facing it.
-            let mut found: Vec<([f32; FULL], f32)> = Vec::with_capacity(INIT_HEADINGS);
-            for quarter in 0..INIT_HEADINGS {
-                let heading = quarter as f32 * std::f32::consts::TAU / INIT_HEADINGS as f32;
+            // The person may face the camera or either side: one search per
+            // heading in `INIT_HEADINGS` (each covers +-46 degrees), the best
+            // kept.
+            let mut found: Vec<([f32; FULL], f32)> = Vec::with_capacity(INIT_HEADINGS.len());
+            for heading_deg in INIT_HEADINGS {
+                let heading = heading_deg.to_radians();
                 let mut start = template;
                 start[ROOT + 3] = heading;
                 let lo_hi = |i: usize| -> (f64, f64) {
@@ -634,14 +630,8 @@ impl Tracker {
                 evaluations += evals;
                 found.push((best, cost));
             }
-            let mut pick = (0..found.len())
-                .min_by(|&a, &b| found[a].1.total_cmp(&found[b].1))
-                .unwrap_or(0);
-            if pick == INIT_HEADINGS / 2 && found[pick].1 > BACK_FACING_MARGIN * found[0].1 {
-                pick = 0;
-            }
-            if let Some((best, _)) = found.get(pick) {
-                template = *best;
+            if let Some((best, _)) = found.into_iter().min_by(|a, b| a.1.total_cmp(&b.1)) {
+                template = best;
             }
         }
         self.scales = Some(template[SCALES..].try_into().unwrap_or([1.0; N_LENGTHS]));

@@ -206,12 +206,11 @@ fn follows_the_walk_after_the_t_pose() {
 }
 
 #[test]
-fn finds_a_t_pose_seen_from_the_side_or_from_behind() {
-    // The initial step searches every heading: a person seen from their
-    // left, their right or from behind is found as such (a search around
-    // "facing the camera" gave 30 cm and more here), and their own left
-    // stays their left.
-    for yaw in [90.0, -90.0, 180.0] {
+fn finds_a_t_pose_seen_from_either_side() {
+    // The initial step searches the sides too: a person seen from their
+    // left or their right is found as such (a search around "facing the
+    // camera" gave 48 cm here), and their own left stays their left.
+    for yaw in [90.0, -90.0] {
         let cfg = RenderConfig {
             max_frames: Some(4),
             seed: 2,
