@@ -52,6 +52,10 @@ const NAMES: &[(&str, &str)] = &[
     ),
     ("lost_cost", "cost above which the fit is lost"),
     ("heading_window_deg", "heading range of a fresh search"),
+    (
+        "walk_flip_distance",
+        "backwards walk that turns the fit about (m)",
+    ),
     ("sigma", "fitness sigma (m)"),
     ("tau", "fitness tau"),
     ("cutoff", "fitness K (m)"),
@@ -91,6 +95,7 @@ fn set(p: &mut PipelineParams, name: &str, value: &str) -> Result<(), String> {
         "recover_ratio" => t.recover_ratio = f()?,
         "lost_cost" => t.lost_cost = f()?,
         "heading_window_deg" => t.heading_window_deg = f()?,
+        "walk_flip_distance" => t.walk_flip_distance = f()?,
         "sigma" => t.fitness.sigma = f()?,
         "tau" => t.fitness.tau = f()?,
         "cutoff" => t.fitness.cutoff = f()?,

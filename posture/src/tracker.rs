@@ -54,6 +54,14 @@ enum Stage {
     Limb(usize),
 }
 
+/// Walking counts as backwards when its direction is within about 45
+/// degrees of the body's back (cosine).
+const WALK_BACKWARDS_COS: f32 = 0.7;
+
+/// A fit turned about for walking backwards is kept when it costs at most
+/// this multiple of the unturned one (front and back fit about alike).
+const WALK_FLIP_COST_RATIO: f32 = 1.2;
+
 /// Headings (degrees from facing the camera, positive turning the person's
 /// front towards the image's left) the initial step searches around, each
 /// +-46 degrees: the person facing the camera or showing either side. A
@@ -150,6 +158,15 @@ pub struct TrackerParams {
     pub refine_passes: usize,
     /// Fewer GNG nodes than this: no person.
     pub min_nodes: usize,
+    /// A person tracked as walking backwards this far (metres, over the last
+    /// `walk_window` tracked frames) is searched afresh turned about, and
+    /// kept so when that fits about as well. The fitness does not tell a
+    /// person's front from their back, and the initial step assumes the
+    /// person does not have their back to the camera; people walk forwards.
+    /// 0 disables it.
+    pub walk_flip_distance: f32,
+    /// Tracked frames over which the walking direction is measured.
+    pub walk_window: usize,
     /// Assume the first frame with a person shows a T-pose (the paper's
     /// initial step). When false, the lengths of an average adult of the
     /// observed height are used and the search starts from standing.
@@ -182,6 +199,8 @@ impl Default for TrackerParams {
             refine_passes: 2,
             motion_prior: 0.01,
             min_nodes: 20,
+            walk_flip_distance: 0.6,
+            walk_window: 30,
             tpose_init: true,
             seed: 0x5eed,
         }
@@ -209,6 +228,7 @@ impl TrackerParams {
         positive("limb_particles", self.limb_particles)?;
         positive("limb_iterations", self.limb_iterations)?;
         positive("refine_passes", self.refine_passes)?;
+        positive("walk_window", self.walk_window)?;
         for (name, v) in [
             ("angle_spread_deg", self.angle_spread_deg),
             ("translation_spread", self.translation_spread),
@@ -229,6 +249,7 @@ impl TrackerParams {
             ("limit_margin_deg", self.limit_margin_deg),
             ("velocity_damping", self.velocity_damping),
             ("motion_prior", self.motion_prior),
+            ("walk_flip_distance", self.walk_flip_distance),
         ] {
             if !v.is_finite() || v < 0.0 {
                 return Err(Error::InvalidParameter {
@@ -446,6 +467,8 @@ pub struct Tracker {
     since_trusted: usize,
     angle_lo: [f32; N_ANGLES],
     angle_hi: [f32; N_ANGLES],
+    /// Root positions of the recent tracked frames (walking direction).
+    walk: std::collections::VecDeque<Vec3>,
 }
 
 impl Tracker {
@@ -499,6 +522,7 @@ impl Tracker {
             since_trusted: 0,
             angle_lo,
             angle_hi,
+            walk: std::collections::VecDeque::new(),
         };
         t.set_height(1.7);
         Ok(t)
@@ -542,6 +566,7 @@ impl Tracker {
         self.typical_cost = None;
         self.last_heading = None;
         self.lost = false;
+        self.walk.clear();
     }
 
     /// Fits one frame. `height_hint` is the person's height estimated from
@@ -692,7 +717,7 @@ impl Tracker {
             self.typical_cost = Some(typical + 0.1 * (fit.cost - typical));
         }
         if !poor || self.since_recovery < self.params.recover_every {
-            return Ok(fit);
+            return self.turn_if_walking_backwards(ev, centroid, fit);
         }
         self.since_recovery = 0;
         // A poor fit: also search afresh from a standing pose and keep the
@@ -706,6 +731,69 @@ impl Tracker {
         (self.prev, self.prev2, self.lost) = saved;
         fit.evaluations += again.evaluations;
         Ok(fit)
+    }
+
+    /// Keeps the walking direction of tracked frames; a person walking
+    /// backwards (see [`TrackerParams::walk_flip_distance`]) is searched
+    /// afresh turned about, and the turned fit kept unless it costs clearly
+    /// more ([`WALK_FLIP_COST_RATIO`]).
+    fn turn_if_walking_backwards(
+        &mut self,
+        ev: &Evidence,
+        centroid: Vec3,
+        fit: Fit,
+    ) -> Result<Fit, Error> {
+        let limit = self.params.walk_flip_distance;
+        if limit <= 0.0 || fit.status != TrackStatus::Tracked {
+            self.walk.clear();
+            return Ok(fit);
+        }
+        let tf = self.body.root_transform(&fit.root);
+        self.walk.push_back(tf.translation.into());
+        while self.walk.len() > self.params.walk_window.max(2) {
+            self.walk.pop_front();
+        }
+        let (Some(&first), Some(&last)) = (self.walk.front(), self.walk.back()) else {
+            return Ok(fit);
+        };
+        let up = self.body.base() * Vec3::Z;
+        let d = last - first;
+        let d = d - up * d.dot(up);
+        let forward = Vec3::from(tf.matrix3 * Vec3A::X);
+        let forward = (forward - up * forward.dot(up)).normalize_or_zero();
+        if d.length() < limit || forward.dot(d) > -WALK_BACKWARDS_COS * d.length() {
+            return Ok(fit);
+        }
+        self.walk.clear();
+        let Some(heading) = self.prev.map(|p| p[ROOT + 3]) else {
+            return Ok(fit);
+        };
+        let saved = (
+            self.prev,
+            self.prev2,
+            self.lost,
+            self.last_heading,
+            self.since_trusted,
+        );
+        self.last_heading = Some(heading + std::f32::consts::PI);
+        self.since_trusted = 0;
+        let mut turned = self.reacquire(ev, centroid)?;
+        turned.evaluations += fit.evaluations;
+        if turned.cost <= WALK_FLIP_COST_RATIO * fit.cost {
+            self.prev2 = None;
+            return Ok(turned);
+        }
+        (
+            self.prev,
+            self.prev2,
+            self.lost,
+            self.last_heading,
+            self.since_trusted,
+        ) = saved;
+        Ok(Fit {
+            evaluations: turned.evaluations,
+            ..fit
+        })
     }
 
     /// Searches angles and root around `centre` (lengths fixed), in stages

@@ -237,3 +237,53 @@ fn finds_a_t_pose_seen_from_either_side() {
         assert!(worst < 0.10, "yaw {yaw}: worst frame error {worst} m");
     }
 }
+
+#[test]
+fn a_person_walking_away_is_turned_about() {
+    // Seen from behind, the T-pose is fitted facing the camera (left and
+    // right swapped), then the person walks away, "backwards" for that fit:
+    // the tracker turns the fit about. Scored over the last 15 of 80 frames.
+    let cfg = RenderConfig {
+        max_frames: Some(80),
+        seed: 4,
+        wall: None,
+        camera: posture::synth::CameraPlacement {
+            yaw_deg: 180.0,
+            distance: 2.5,
+            ..posture::synth::CameraPlacement::default()
+        },
+        ..RenderConfig::default()
+    };
+    let scene = SyntheticScene::new(&bundled_clip(), &cfg).unwrap();
+    let late_error = |walk_flip_distance: f32| {
+        let mut params = PipelineParams::default();
+        params.tracker.seed = 3;
+        params.tracker.walk_flip_distance = walk_flip_distance;
+        let mut p = Pipeline::new(
+            params,
+            scene.intrinsics(),
+            BackgroundModel::Image(scene.background()),
+            Some(scene.floor_plane()),
+        )
+        .unwrap();
+        let mut errors = Vec::new();
+        for i in 0..scene.frame_count() {
+            let f = scene.render(i).unwrap();
+            let out = p.process(&f.depth).unwrap();
+            if i + 15 >= scene.frame_count() {
+                errors.push(frame_error(&out, &f.joints));
+            }
+        }
+        errors.iter().sum::<f32>() / errors.len() as f32
+    };
+    let (turned, kept) = (late_error(0.6), late_error(0.0));
+    eprintln!("late mean error: turned {turned} m, not turned {kept} m");
+    assert!(
+        turned < 0.12,
+        "turned about: {turned} m (not turned: {kept} m)"
+    );
+    assert!(
+        kept > 0.2,
+        "the fit facing the camera should be wrong: {kept} m"
+    );
+}

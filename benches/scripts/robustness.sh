@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Renders the CMU clips under cameras, bodies and images the accuracy set
+# (accuracy.sh) does not use, tracks each with `posture evaluate` (default
+# seed, scored after the T-pose prefix) and prints one line per case: a
+# check that nothing breaks away from the views the defaults were measured
+# on, not a tuning set.
+# Usage: benches/scripts/robustness.sh [out-dir]   (needs ../shared/data/cmu-mocap)
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+data="${POSTURE_DATA_DIR:-$(cd .. && pwd)/shared/data}/cmu-mocap"
+out="${1:-target/robustness}"
+rm -rf "$out"; mkdir -p "$out"
+cargo build --release -q -p posture-examples --bin posture
+bin="${CARGO_TARGET_DIR:-target}/release/posture"
+# name | clip | render options
+cases=(
+  "vga-640x480|001_08|--width 640 --height 480 --focal 575 --frames 150 --start 100"
+  "qvga-same-clip|001_08|--frames 150 --start 100"
+  "close-2.2m|002_02|--distance 2.2 --frames 120"
+  "far-6.5m|002_02|--distance 6.5 --frames 120"
+  "high-camera-2.6m-pitch-35|002_06|--camera-height 2.6 --pitch 35 --distance 3.5 --frames 150"
+  "no-noise|007_12|--noise none --frames 120"
+  "small-thin-body|001_08|--girth-scale 0.8 --body-scale 0.85 --frames 150 --start 300"
+  "tall-wide-body|002_06|--girth-scale 1.3 --body-scale 1.1 --frames 150"
+  "tall-wide-body-side|002_06|--girth-scale 1.3 --body-scale 1.1 --yaw 90 --frames 150"
+  "side-view-left-walk-across|002_01|--yaw 90 --distance 5"
+  "side-view-right|002_06|--yaw -90 --frames 150"
+  "back-view|002_06|--yaw 180 --frames 150"
+  "no-floor|002_06|--no-floor --frames 120"
+  "wall-0.3m-behind|007_01|--wall 0.3 --frames 100"
+)
+for c in "${cases[@]}"; do
+  IFS='|' read -r name clip opts <<<"$c"
+  # shellcheck disable=SC2086
+  "$bin" render "$data/$clip.bvh" --out "$out/$name" $opts > /dev/null
+  line="$("$bin" evaluate "$out/$name" --skip 30 --quiet)"
+  python3 - "$name" "$clip" "$opts" "$line" <<'PY'
+import json, sys
+name, clip, opts, line = sys.argv[1:]
+d = json.loads(line)
+print(f"| {name} | {clip} {opts} | {d['frames']} | {d['mpjpe_cm']:.1f} cm | {d['pck10']:.2f} | {d['ms_per_frame_median']:.1f} | {d['falls']} |")
+PY
+done
