@@ -5,7 +5,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use posture::eval::Accuracy;
-use posture::synth::{render_sequence, Bvh, RenderConfig};
+use posture::synth::{rerender_sequence, Bvh, RenderConfig};
 use posture::{Joint, Pipeline, Sequence};
 
 use crate::cli::{Args, CliError};
@@ -33,7 +33,8 @@ pub fn run(out: &Path, seed: u64) -> Result<(), CliError> {
         seq_dir.display()
     );
     let t = Instant::now();
-    render_sequence(&bvh, &cfg, &seq_dir)?;
+    // the demo's own folder: a second run replaces it
+    rerender_sequence(&bvh, &cfg, &seq_dir)?;
     eprintln!(
         "rendered in {:.1} s; tracking ...",
         t.elapsed().as_secs_f64()

@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 
 use glam::Vec3;
 use posture::{
-    render_sequence, BodyShape, Bvh, CameraPlacement, Error, Joint, JointSet, NoiseModel,
-    RenderConfig, Sequence, SyntheticScene, EXAMPLE_BVH,
+    render_sequence, rerender_sequence, BodyShape, Bvh, CameraPlacement, Error, Joint, JointSet,
+    NoiseModel, RenderConfig, Sequence, SyntheticScene, EXAMPLE_BVH,
 };
 
 /// The CMU clips folder, or `None` (with a notice) when the data is absent.
@@ -513,5 +513,13 @@ fn render_sequence_writes_a_readable_folder() {
     }
     // the writer refuses to mix with an existing sequence
     assert!(render_sequence(&bvh, &cfg, &dir).is_err());
+    // ... unless asked to replace it: fewer frames leave none of the old
+    let shorter = RenderConfig {
+        max_frames: Some(31),
+        ..cfg
+    };
+    let again = rerender_sequence(&bvh, &shorter, &dir).unwrap();
+    assert_eq!(again.frames, 31);
+    assert_eq!(Sequence::open(&dir).unwrap().frame_count(), 31);
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -74,11 +74,32 @@ pub struct RenderSummary {
 /// `out_dir`: `intrinsics.json`, `depth/NNNNNN.png`, `background.png`,
 /// `joints.csv` (all 16 joints every frame, camera frame) and
 /// `sequence.json` (fps, floor plane, provenance). A folder that already
-/// holds a sequence is refused ([`SequenceWriter::create`]).
+/// holds a sequence is refused ([`SequenceWriter::create`]); see
+/// [`rerender_sequence`] to replace it.
 pub fn render_sequence(
     bvh: &Bvh,
     cfg: &RenderConfig,
     out_dir: &Path,
+) -> Result<RenderSummary, Error> {
+    render_into(bvh, cfg, out_dir, false)
+}
+
+/// [`render_sequence`] into a folder that may hold a sequence already: its
+/// files are replaced ([`SequenceWriter::replace`]; other files are left
+/// alone).
+pub fn rerender_sequence(
+    bvh: &Bvh,
+    cfg: &RenderConfig,
+    out_dir: &Path,
+) -> Result<RenderSummary, Error> {
+    render_into(bvh, cfg, out_dir, true)
+}
+
+fn render_into(
+    bvh: &Bvh,
+    cfg: &RenderConfig,
+    out_dir: &Path,
+    replace: bool,
 ) -> Result<RenderSummary, Error> {
     let scene = SyntheticScene::new(bvh, cfg)?;
     let source = format!(
@@ -102,7 +123,11 @@ pub fn render_sequence(
         floor: Some(scene.floor_plane().coefficients()),
         source: Some(source),
     };
-    let mut writer = SequenceWriter::create(out_dir, &scene.intrinsics(), &meta)?;
+    let mut writer = if replace {
+        SequenceWriter::replace(out_dir, &scene.intrinsics(), &meta)?
+    } else {
+        SequenceWriter::create(out_dir, &scene.intrinsics(), &meta)?
+    };
     writer.write_background(&scene.background())?;
     let mut joints = Vec::with_capacity(scene.frame_count());
     let mut in_view = 0;
