@@ -7,11 +7,8 @@
 # stochastic and one run per clip varies by several centimetres.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-data="${POSTURE_DATA_DIR:-$(cd .. && pwd)/shared/data}/cmu-mocap"
-out="${1:-target/accuracy}"
-rm -rf "$out"; mkdir -p "$out"
-cargo build --release -q -p posture-examples --bin posture
-bin="${CARGO_TARGET_DIR:-target}/release/posture"
+# shellcheck source=render_setup.sh
+. benches/scripts/render_setup.sh accuracy "$@"
 # name | clip | render options
 sets=(
   "walk-02_01|$data/002_01.bvh|--distance 4.5 --yaw -30"

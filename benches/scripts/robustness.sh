@@ -7,11 +7,8 @@
 # Usage: benches/scripts/robustness.sh [out-dir]   (needs ../shared/data/cmu-mocap)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-data="${POSTURE_DATA_DIR:-$(cd .. && pwd)/shared/data}/cmu-mocap"
-out="${1:-target/robustness}"
-rm -rf "$out"; mkdir -p "$out"
-cargo build --release -q -p posture-examples --bin posture
-bin="${CARGO_TARGET_DIR:-target}/release/posture"
+# shellcheck source=render_setup.sh
+. benches/scripts/render_setup.sh robustness "$@"
 # name | clip | render options
 cases=(
   "vga-640x480|001_08|--width 640 --height 480 --focal 575 --frames 150 --start 100"
