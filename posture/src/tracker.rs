@@ -63,15 +63,16 @@ const WALK_BACKWARDS_COS: f32 = 0.7;
 const WALK_FLIP_COST_RATIO: f32 = 1.2;
 
 /// Headings (degrees from facing the camera, positive turning the person's
-/// front towards the image's left) the initial step searches around, each
+/// front towards the image's right, +x) the initial step searches around, each
 /// +-46 degrees: the person facing the camera or showing either side. A
 /// person turned away from the camera is not searched for: the fitness does
 /// not tell front from back. Measured on rendered T-poses (`tracker_sweep`,
 /// 3 seeds): seen from behind, the turned-away fit costs 0.65-0.7 of the
 /// facing one, but seen from the front by a camera 2.6 m high looking down
 /// 35 degrees, the (wrong) turned-away fit costs 0.67-0.72 of the right
-/// one too. The sides, by contrast, are clear: the wrong side costs 3-40
-/// times the right one.
+/// one too. The sides, by contrast, are clear: seen from the side, the
+/// wrong side costs 2-3 times the right one, and facing the camera 15-40
+/// times.
 const INIT_HEADINGS: [f32; 3] = [0.0, 90.0, -90.0];
 
 /// Length slots that share one scale in the initial step: head (l1),
