@@ -71,7 +71,7 @@ const WALK_FLIP_COST_RATIO: f32 = 1.2;
 /// facing one, but seen from the front by a camera 2.6 m high looking down
 /// 35 degrees, the (wrong) turned-away fit costs 0.67-0.72 of the right
 /// one too. The sides, by contrast, are clear: seen from the side, the
-/// wrong side costs 2-3 times the right one, and facing the camera 15-40
+/// wrong side costs 2-3 times the right one, and facing the camera 35-40
 /// times.
 const INIT_HEADINGS: [f32; 3] = [0.0, 90.0, -90.0];
 
