@@ -25,6 +25,10 @@ fn scene(frames: usize, seed: u64) -> SyntheticScene {
 fn pipeline(scene: &SyntheticScene, seed: u64) -> Pipeline {
     let mut params = PipelineParams::default();
     params.tracker.seed = seed;
+    pipeline_with(scene, params)
+}
+
+fn pipeline_with(scene: &SyntheticScene, params: PipelineParams) -> Pipeline {
     Pipeline::new(
         params,
         scene.intrinsics(),
@@ -259,13 +263,7 @@ fn a_person_walking_away_is_turned_about() {
         let mut params = PipelineParams::default();
         params.tracker.seed = 3;
         params.tracker.walk_flip_distance = walk_flip_distance;
-        let mut p = Pipeline::new(
-            params,
-            scene.intrinsics(),
-            BackgroundModel::Image(scene.background()),
-            Some(scene.floor_plane()),
-        )
-        .unwrap();
+        let mut p = pipeline_with(&scene, params);
         let mut errors = Vec::new();
         for i in 0..scene.frame_count() {
             let f = scene.render(i).unwrap();
