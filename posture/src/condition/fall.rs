@@ -396,6 +396,7 @@ impl FallDetector {
                 frame,
                 top: c.top_height,
                 low: self.cloud_low(&c),
+                speed: None,
             });
         if skeleton.is_none() && cloud.is_none() {
             let lost = self
@@ -516,6 +517,7 @@ impl FallDetector {
             frame,
             top: f.head_height,
             low,
+            speed: None,
         })
     }
 

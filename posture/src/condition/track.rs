@@ -15,6 +15,9 @@ pub(crate) struct Sample {
     pub top: f32,
     /// Whether the body is on or near the floor in this frame.
     pub low: bool,
+    /// The downward speed at this sample (m/s), filled in by
+    /// [`Track::push`]; `None` before, or with too few samples.
+    pub speed: Option<f32>,
 }
 
 /// Where a track is in the fall sequence.
@@ -50,8 +53,6 @@ pub(crate) struct Track {
     armed: bool,
     /// While disarmed, the lowest top seen since the event.
     lowest_since_event: f32,
-    /// The downward speed computed at each recent sample (frame, m/s).
-    speeds: VecDeque<(usize, f32)>,
 }
 
 impl Track {
@@ -62,17 +63,16 @@ impl Track {
             phase: Phase::Idle,
             armed: true,
             lowest_since_event: f32::NEG_INFINITY,
-            speeds: VecDeque::new(),
         }
     }
 
     /// The highest downward speed computed at a sample from `since` on;
     /// `None` when none was computed then (too few samples).
     pub fn peak_speed_since(&self, since: usize) -> Option<f32> {
-        self.speeds
+        self.samples
             .iter()
-            .filter(|(f, _)| *f >= since)
-            .map(|(_, v)| *v)
+            .filter(|s| s.frame >= since)
+            .filter_map(|s| s.speed)
             .reduce(f32::max)
     }
 
@@ -97,12 +97,8 @@ impl Track {
         let last = self.samples.back();
         let last_top = last.map_or(f32::NAN, |s| s.top);
         let still_fast = || {
-            let last_speed = self
-                .speeds
-                .back()
-                .filter(|(f, _)| last.is_some_and(|s| s.frame == *f))
-                .map(|(_, v)| *v);
-            last_speed.is_some_and(|v| v >= 0.5 * p.fall_speed)
+            last.and_then(|s| s.speed)
+                .is_some_and(|v| v >= 0.5 * p.fall_speed)
         };
         let (onset, peak_speed, drop) = match self.phase {
             Phase::Idle => return None,
@@ -190,15 +186,8 @@ impl Track {
             self.samples.pop_front();
         }
         let speed = self.downward_speed(s.frame, n.velocity_window, p.fps);
-        if let Some(v) = speed {
-            self.speeds.push_back((s.frame, v));
-        }
-        while self
-            .speeds
-            .front()
-            .is_some_and(|(f, _)| f + n.history < s.frame)
-        {
-            self.speeds.pop_front();
+        if let Some(last) = self.samples.back_mut() {
+            last.speed = speed;
         }
         let low = self.robust_low();
         let top = self.robust_top();
@@ -394,6 +383,7 @@ mod tests {
                 frame,
                 top,
                 low: false,
+                speed: None,
             });
         }
         t
@@ -458,7 +448,17 @@ mod tests {
         for (i, &top) in tops.iter().enumerate() {
             let frame = first + i;
             let low = top <= 0.6;
-            if let Some(e) = t.push(Sample { frame, top, low }, &p, &n, true) {
+            if let Some(e) = t.push(
+                Sample {
+                    frame,
+                    top,
+                    low,
+                    speed: None,
+                },
+                &p,
+                &n,
+                true,
+            ) {
                 events.push(e.confirm_frame);
             }
         }
