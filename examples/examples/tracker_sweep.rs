@@ -62,10 +62,13 @@ const NAMES: &[(&str, &str)] = &[
     ("cutoff", "fitness K (m)"),
     ("coverage_weight", "weight of the coverage term"),
     ("collision_weight", "weight of the collision term"),
+    ("stance_weight", "weight of the stance term"),
     ("form", "fitness form: literal, axis or surface"),
     ("weighting", "node weights: uniform, degree or inverse"),
     ("max_nodes", "GNG node cap"),
     ("signals_per_frame", "GNG signals per frame"),
+    ("lambda", "GNG signals between insertions"),
+    ("utility_k", "GNG-U removal threshold k"),
 ];
 
 fn set(p: &mut PipelineParams, name: &str, value: &str) -> Result<(), String> {
@@ -103,6 +106,7 @@ fn set(p: &mut PipelineParams, name: &str, value: &str) -> Result<(), String> {
         "cutoff" => t.fitness.cutoff = f()?,
         "coverage_weight" => t.fitness.coverage_weight = f()?,
         "collision_weight" => t.fitness.collision_weight = f()?,
+        "stance_weight" => t.fitness.stance_weight = f()?,
         "form" => {
             t.fitness.form = match value {
                 "literal" => FitnessForm::Literal,
@@ -121,6 +125,11 @@ fn set(p: &mut PipelineParams, name: &str, value: &str) -> Result<(), String> {
         }
         "max_nodes" => p.gng.max_nodes = u()?,
         "signals_per_frame" => p.signals_per_frame = u()?,
+        "lambda" => p.gng.lambda = u()?,
+        "utility_k" => match p.gng.utility.as_mut() {
+            Some(ut) => ut.k = f()?,
+            None => return Err("utility_k: the GNG has no utility".into()),
+        },
         _ => return Err(format!("unknown setting {name:?} (see --help)")),
     }
     Ok(())

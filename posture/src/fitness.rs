@@ -32,13 +32,22 @@
 //! limb the nodes do not pin down otherwise hides inside the trunk at no
 //! cost; measured in `benches/BENCHMARKS.md`.
 //!
+//! The *stance term* (beyond the paper): when the evidence says the person
+//! stands on the floor ([`Evidence::with_ground`]: the foreground reaches
+//! down to the floor cut), the lower of the two ankles must be at ankle
+//! height above the floor ([`ANKLE_HEIGHT`]). The foreground's floor cut
+//! removes the soles and the data term is nearly blind to how far a leg
+//! reaches down, so without it the supporting foot floats (measured in
+//! `benches/BENCHMARKS.md`). Only the feet can satisfy it, so a hand put
+//! on the floor (as in a bend) does not.
+//!
 //! Node weights (eqs. 24–25, ERRATA 15): uniform, the literal degree, or its
 //! inverse ([`NodeWeighting`]).
 
 use glam::Vec3;
 
 use crate::body::{BodyModel, Link, LinkKind};
-use crate::{Error, Intrinsics, Joint};
+use crate::{Error, Intrinsics, Joint, Plane};
 
 /// Which form of eq. 23 scores a node.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -92,7 +101,20 @@ pub struct FitnessParams {
     /// through the other; see the module docs); a penetration of
     /// `coverage_scale` costs this much. 0 disables it. Default 0.1.
     pub collision_weight: f32,
+    /// Weight of the stance term (see the module docs): the lower ankle
+    /// `coverage_scale` away from ankle height, beyond a 2 cm tolerance,
+    /// costs this much. 0 disables it. Default 0.03.
+    pub stance_weight: f32,
 }
+
+/// Ankle (lateral malleolus) height above the floor as a share of body
+/// height, for a foot standing flat: 0.039 H (Winter, *Biomechanics and
+/// Motor Control of Human Movement*, 4th ed., 2009, fig. 4.1).
+pub const ANKLE_HEIGHT: f32 = 0.039;
+
+/// Distance (metres) by which the lower ankle may miss [`ANKLE_HEIGHT`]
+/// before the stance term counts: feet stand on their heels, toes or flat.
+const STANCE_TOLERANCE: f32 = 0.02;
 
 impl Default for FitnessParams {
     fn default() -> Self {
@@ -106,6 +128,7 @@ impl Default for FitnessParams {
             coverage_scale: 0.05,
             samples_per_link: 3,
             collision_weight: 0.1,
+            stance_weight: 0.03,
         }
     }
 }
@@ -120,6 +143,7 @@ impl FitnessParams {
             weighting: NodeWeighting::Degree,
             coverage_weight: 0.0,
             collision_weight: 0.0,
+            stance_weight: 0.0,
             ..FitnessParams::default()
         }
     }
@@ -144,6 +168,12 @@ impl FitnessParams {
             return Err(Error::InvalidParameter {
                 name: "collision_weight",
                 reason: format!("must be finite and >= 0, got {}", self.collision_weight),
+            });
+        }
+        if !self.stance_weight.is_finite() || self.stance_weight < 0.0 {
+            return Err(Error::InvalidParameter {
+                name: "stance_weight",
+                reason: format!("must be finite and >= 0, got {}", self.stance_weight),
             });
         }
         if !self.coverage_weight.is_finite() || self.coverage_weight < 0.0 {
@@ -324,6 +354,8 @@ pub struct Evidence {
     weights: Vec<f32>,
     weight_sum: f32,
     silhouette: Silhouette,
+    /// The floor the person stands on, when the foreground reaches it.
+    ground: Option<Plane>,
 }
 
 impl Evidence {
@@ -362,7 +394,23 @@ impl Evidence {
             weights,
             weight_sum,
             silhouette: silhouette.unwrap_or_default(),
+            ground: None,
         })
+    }
+
+    /// The same evidence, saying that the person stands on `floor` (the
+    /// foreground reaches down to the floor cut): the stance term then
+    /// holds the lower ankle at ankle height above it.
+    #[must_use]
+    pub fn with_ground(mut self, floor: Plane) -> Self {
+        self.ground = Some(floor);
+        self
+    }
+
+    /// The floor the person stands on, if the evidence says so.
+    #[must_use]
+    pub fn ground(&self) -> Option<Plane> {
+        self.ground
     }
 
     /// Number of nodes.
@@ -472,7 +520,9 @@ pub fn cost(
             data_term(params, body.links(), body_height, points, ev, scratch)
         }
     };
-    let data = data + collision_term(params, points, body_height);
+    let data = data
+        + collision_term(params, points, body_height)
+        + stance_term(params, points, body_height, ev);
     if params.coverage_weight == 0.0 {
         return data;
     }
@@ -528,6 +578,24 @@ fn collision_term(params: &FitnessParams, points: &[Vec3], body_height: f32) -> 
         depth += (leg_clearance - d).max(0.0);
     }
     params.collision_weight * depth / params.coverage_scale
+}
+
+/// The stance term (see the module docs): how far the lower ankle is from
+/// ankle height above the ground, beyond [`STANCE_TOLERANCE`], per
+/// [`FitnessParams::coverage_scale`], times [`FitnessParams::stance_weight`];
+/// 0 when the evidence has no ground.
+fn stance_term(params: &FitnessParams, points: &[Vec3], body_height: f32, ev: &Evidence) -> f32 {
+    let Some(ground) = ev.ground else {
+        return 0.0;
+    };
+    if params.stance_weight == 0.0 || points.len() < 16 {
+        return 0.0;
+    }
+    let low = ground
+        .height(points[Joint::LeftFoot.index()])
+        .min(ground.height(points[Joint::RightFoot.index()]));
+    let miss = ((low - ANKLE_HEIGHT * body_height).abs() - STANCE_TOLERANCE).max(0.0);
+    params.stance_weight * miss / params.coverage_scale
 }
 
 fn fill_segments(
@@ -713,7 +781,9 @@ pub fn cost_partial(
         nearest_cylinder(&scratch.segments, ev, &mut scratch.best);
         score_nodes(params, &scratch.best, ev)
     };
-    let data = data + collision_term(params, points, body_height);
+    let data = data
+        + collision_term(params, points, body_height)
+        + stance_term(params, points, body_height, ev);
     if params.coverage_weight == 0.0 {
         return data;
     }
@@ -1036,6 +1106,50 @@ mod tests {
         assert_eq!(collision_term(&off, &deeper, 1.7), 0.0);
         assert!(FitnessParams {
             collision_weight: -1.0,
+            ..params
+        }
+        .validate()
+        .is_err());
+    }
+
+    #[test]
+    fn stance_term_holds_the_lower_ankle_at_ankle_height() {
+        let params = FitnessParams::default();
+        let floor = Plane::from_point_normal(Vec3::ZERO, Vec3::Y).unwrap();
+        let ev = one_link_evidence(&[Vec3::ZERO]);
+        let on = ev.clone().with_ground(floor);
+        let upright = standing_points();
+        // Both ankles 7 cm up, ankle height 0.039 * 1.7 = 6.6 cm: no cost.
+        assert_eq!(stance_term(&params, &upright, 1.7, &on), 0.0);
+        // One foot lifted (a step): the other still stands.
+        let mut step = upright.clone();
+        step[Joint::LeftFoot.index()].y = 0.3;
+        assert_eq!(stance_term(&params, &step, 1.7, &on), 0.0);
+        // Both feet 10 cm higher, or 5 cm into the floor: a cost, larger
+        // the farther.
+        let lifted = |dy: f32| {
+            let mut p = upright.clone();
+            p[Joint::LeftFoot.index()].y += dy;
+            p[Joint::RightFoot.index()].y += dy;
+            stance_term(&params, &p, 1.7, &on)
+        };
+        assert!(lifted(0.1) > 0.0);
+        assert!(lifted(0.2) > lifted(0.1));
+        assert!(lifted(-0.05) > 0.0);
+        // (0.17 - 0.066 - 0.02) / 0.05 * 0.03
+        assert!((lifted(0.1) - 0.0503).abs() < 1e-3, "{}", lifted(0.1));
+        // No ground (the person does not reach the floor) or no weight: 0.
+        let mut up = upright.clone();
+        up[Joint::LeftFoot.index()].y = 0.5;
+        up[Joint::RightFoot.index()].y = 0.5;
+        assert_eq!(stance_term(&params, &up, 1.7, &ev), 0.0);
+        let off = FitnessParams {
+            stance_weight: 0.0,
+            ..params
+        };
+        assert_eq!(stance_term(&off, &up, 1.7, &on), 0.0);
+        assert!(FitnessParams {
+            stance_weight: f32::NAN,
             ..params
         }
         .validate()

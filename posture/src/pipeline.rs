@@ -58,6 +58,10 @@ impl Default for PipelineParams {
 /// border (the median filter leaves the outermost pixels unreliable).
 const BORDER_MARGIN: u32 = 2;
 
+/// How far above the foreground's floor cut (metres) the person's lowest
+/// point may be for the person to count as standing on the floor.
+const STANCE_REACH: f32 = 0.04;
+
 /// Wall-clock time of each stage of one frame, milliseconds.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct StageTimings {
@@ -265,6 +269,10 @@ impl Pipeline {
             self.params.tracker.fitness.weighting,
             silhouette,
         )?;
+        let ev = match self.standing_on() {
+            Some(floor) => ev.with_ground(floor),
+            None => ev,
+        };
         let hint = self.height_hint(points);
         let fit = self.tracker.step(&ev, hint)?;
         let confidence = self.confidence(&fit, &ev);
@@ -290,6 +298,19 @@ impl Pipeline {
                 total_ms: 0.0,
             },
         })
+    }
+
+    /// The floor, when the person's cloud reaches down to the foreground's
+    /// floor cut (within [`STANCE_REACH`]): the person stands on it.
+    fn standing_on(&self) -> Option<Plane> {
+        let floor = self.floor?;
+        let cut = self.params.foreground.floor_margin;
+        let low = self
+            .cloud
+            .iter()
+            .map(|&p| floor.height(Vec3::from_array(p)))
+            .fold(f32::INFINITY, f32::min);
+        (low < cut + STANCE_REACH).then_some(floor)
     }
 
     /// The person's height from the cloud: the highest point above the floor,

@@ -92,6 +92,15 @@ pub const SHOULDER_HALF_WIDTH: f32 = 0.105;
 /// about 0.11 H apart.
 pub const HIP_HALF_WIDTH: f32 = 0.055;
 
+/// Hip-joint-centre to shoulder-joint-centre distance (`l5`, the torso) as
+/// a share of body height. Winter's 0.288 H (the `dh-skeleton` default) runs
+/// from the greater trochanter (0.530 H) to the acromion (0.818 H); the
+/// glenohumeral joint centres lie about 4-5 cm below the acromion, so the
+/// joint centres are about 0.26 H apart. The initial step cannot tell the
+/// torso from the legs (they share one scale), so this split is what places
+/// the hips: measured in `benches/BENCHMARKS.md`.
+pub const TORSO_LENGTH: f32 = 0.26;
+
 /// Settings of the tracker.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrackerParams {
@@ -535,8 +544,10 @@ impl Tracker {
         for i in 0..N_LENGTHS {
             self.base_lengths[i] = l[i] as f32;
         }
-        // Joint-centre widths rather than body breadths (see the constants).
+        // Joint-centre widths and torso rather than body breadths and
+        // landmark heights (see the constants).
         self.base_lengths[1] = SHOULDER_HALF_WIDTH * self.height;
+        self.base_lengths[4] = TORSO_LENGTH * self.height;
         self.base_lengths[5] = HIP_HALF_WIDTH * self.height;
     }
 
