@@ -285,3 +285,43 @@ fn a_person_walking_away_is_turned_about() {
         "the fit facing the camera should be wrong: {kept} m"
     );
 }
+
+/// Mean over frames 30.. of the bundled walk of how far the fitted lower
+/// ankle is from the true lower ankle's height above the floor (metres).
+fn supporting_foot_lift(stance_weight: f32) -> f32 {
+    let scene = scene(70, 2);
+    let floor = scene.floor_plane();
+    let mut params = PipelineParams::default();
+    params.tracker.seed = 21;
+    params.tracker.fitness.stance_weight = stance_weight;
+    let mut p = pipeline_with(&scene, params);
+    let lower = |l: glam::Vec3, r: glam::Vec3| floor.height(l).min(floor.height(r));
+    let mut lifts = Vec::new();
+    for i in 0..scene.frame_count() {
+        let f = scene.render(i).unwrap();
+        let out = p.process(&f.depth).unwrap();
+        if i < 30 {
+            continue;
+        }
+        let s = out.skeleton.as_ref().expect("a skeleton");
+        let (Some(tl), Some(tr)) = (
+            f.joints.get(Joint::LeftFoot),
+            f.joints.get(Joint::RightFoot),
+        ) else {
+            continue;
+        };
+        let fitted = lower(s.get(Joint::LeftFoot), s.get(Joint::RightFoot));
+        lifts.push((fitted - lower(tl, tr)).abs());
+    }
+    lifts.iter().sum::<f32>() / lifts.len() as f32
+}
+
+#[test]
+fn the_stance_term_puts_the_supporting_foot_on_the_floor() {
+    let with = supporting_foot_lift(FitnessParams::default().stance_weight);
+    let without = supporting_foot_lift(0.0);
+    eprintln!("supporting foot's height error (m): with {with}, without {without}");
+    // The term holds the lower ankle within 2 cm of ankle height.
+    assert!(with < 0.03, "with the stance term: {with} m");
+    assert!(with < without, "with {with} m, without {without} m");
+}
