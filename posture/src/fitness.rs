@@ -164,24 +164,19 @@ impl FitnessParams {
         pos("cutoff", self.cutoff)?;
         pos("tau", self.tau)?;
         pos("coverage_scale", self.coverage_scale)?;
-        if !self.collision_weight.is_finite() || self.collision_weight < 0.0 {
-            return Err(Error::InvalidParameter {
-                name: "collision_weight",
-                reason: format!("must be finite and >= 0, got {}", self.collision_weight),
-            });
-        }
-        if !self.stance_weight.is_finite() || self.stance_weight < 0.0 {
-            return Err(Error::InvalidParameter {
-                name: "stance_weight",
-                reason: format!("must be finite and >= 0, got {}", self.stance_weight),
-            });
-        }
-        if !self.coverage_weight.is_finite() || self.coverage_weight < 0.0 {
-            return Err(Error::InvalidParameter {
-                name: "coverage_weight",
-                reason: format!("must be finite and >= 0, got {}", self.coverage_weight),
-            });
-        }
+        let weight = |name: &'static str, v: f32| {
+            if v.is_finite() && v >= 0.0 {
+                Ok(())
+            } else {
+                Err(Error::InvalidParameter {
+                    name,
+                    reason: format!("must be finite and >= 0, got {v}"),
+                })
+            }
+        };
+        weight("collision_weight", self.collision_weight)?;
+        weight("stance_weight", self.stance_weight)?;
+        weight("coverage_weight", self.coverage_weight)?;
         if self.samples_per_link == 0 || self.samples_per_link > 16 {
             return Err(Error::InvalidParameter {
                 name: "samples_per_link",
