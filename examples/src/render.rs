@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use posture::synth::{render_sequence, Bvh, NoiseModel, RenderConfig};
+use posture::synth::{render_sequence, Bvh, GroundTruth, NoiseModel, RenderConfig};
 
 use crate::cli::{Args, CliError};
 
@@ -39,6 +39,16 @@ pub fn render_config(args: &Args) -> Result<RenderConfig, CliError> {
     if args.flag("no-floor") {
         cfg.floor = false;
     }
+    match args.value("truth") {
+        None => {}
+        Some("in-view") => cfg.truth = GroundTruth::InView,
+        Some("all") => cfg.truth = GroundTruth::All,
+        Some(other) => {
+            return Err(CliError::Usage(format!(
+                "--truth: expected in-view or all, got {other:?}"
+            )))
+        }
+    }
     match args.value("noise") {
         None => {}
         Some("kinect") => cfg.noise = NoiseModel::kinect_v1(),
@@ -74,6 +84,7 @@ pub fn render_command(args: &Args) -> Result<(), CliError> {
         "blend",
         "wall",
         "no-floor",
+        "truth",
     ])?;
     let bvh_path = args.single_positional("BVH file")?;
     let out = args

@@ -47,8 +47,8 @@ pub use sequence::{
 };
 pub use skeleton::{JointSet, Skeleton};
 pub use synth::{
-    render_sequence, rerender_sequence, BodyShape, Bvh, CameraPlacement, NoiseModel, RenderConfig,
-    RenderSummary, RenderedFrame, SyntheticScene, DETACHED_FIRST_FRAME_JUMP, EXAMPLE_BVH,
-    HEAD_CENTRE_ABOVE_HEAD_BONE,
+    render_sequence, rerender_sequence, BodyShape, Bvh, CameraPlacement, GroundTruth, NoiseModel,
+    RenderConfig, RenderSummary, RenderedFrame, SyntheticScene, DETACHED_FIRST_FRAME_JUMP,
+    EXAMPLE_BVH, HEAD_CENTRE_ABOVE_HEAD_BONE,
 };
 pub use tracker::{TrackStatus, Tracker, TrackerParams};

@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 
 use glam::Vec3;
 use posture::{
-    render_sequence, rerender_sequence, BodyShape, Bvh, CameraPlacement, Error, Joint, JointSet,
-    NoiseModel, RenderConfig, Sequence, SyntheticScene, EXAMPLE_BVH,
+    render_sequence, rerender_sequence, BodyShape, Bvh, CameraPlacement, Error, GroundTruth, Joint,
+    JointSet, NoiseModel, RenderConfig, Sequence, SyntheticScene, EXAMPLE_BVH,
 };
 
 /// The CMU clips folder, or `None` (with a notice) when the data is absent.
@@ -522,4 +522,49 @@ fn render_sequence_writes_a_readable_folder() {
     assert_eq!(again.frames, 31);
     assert_eq!(Sequence::open(&dir).unwrap().frame_count(), 31);
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn ground_truth_holds_the_joints_in_view_unless_asked_for_all() {
+    let bvh = Bvh::parse(EXAMPLE_BVH).unwrap();
+    // 0.8 m away the image spans about +-0.34 m vertically: the head and
+    // the feet are out of view, the hips in it
+    let near = RenderConfig {
+        camera: CameraPlacement {
+            distance: 0.8,
+            ..CameraPlacement::default()
+        },
+        max_frames: Some(3),
+        ..no_noise()
+    };
+    let scene = SyntheticScene::new(&bvh, &near).unwrap();
+    let k = scene.intrinsics();
+    let all = SyntheticScene::new(
+        &bvh,
+        &RenderConfig {
+            truth: GroundTruth::All,
+            ..near
+        },
+    )
+    .unwrap();
+    for i in 0..scene.frame_count() {
+        let seen = scene.truth(i).unwrap();
+        let every = all.truth(i).unwrap();
+        assert_eq!(every, scene.joints(i).unwrap());
+        assert!(every.joints.iter().all(Option::is_some));
+        assert!(!scene.joints_in_view(i).unwrap());
+        assert!(seen.get(Joint::CenterHip).is_some(), "frame {i}");
+        assert!(seen.get(Joint::Head).is_none(), "frame {i}");
+        assert!(seen.get(Joint::LeftFoot).is_none(), "frame {i}");
+        for (s, e) in seen.joints.iter().zip(every.joints) {
+            if let Some(p) = s {
+                assert_eq!(Some(*p), e);
+                let (u, v) = k.project(*p).unwrap();
+                assert!(u >= 0.0 && v >= 0.0 && u < 320.0 && v < 240.0);
+            } else {
+                let (u, v) = k.project(e.unwrap()).map_or((-1.0, -1.0), |uv| uv);
+                assert!(!(u >= 0.0 && v >= 0.0 && u < 320.0 && v < 240.0));
+            }
+        }
+    }
 }

@@ -20,7 +20,7 @@ fn usage() -> &'static str {
   posture render <file.bvh> --out <sequence-dir> [--width W] [--height H] [--focal F]
         [--distance M] [--camera-height M] [--yaw DEG] [--pitch DEG] [--body-scale S]
         [--girth-scale S] [--noise kinect|none] [--seed N] [--step N] [--start N] [--frames N]
-        [--hold N] [--blend N] [--wall M] [--no-floor]
+        [--hold N] [--blend N] [--wall M] [--no-floor] [--truth in-view|all]
   posture convert <frames-dir> --out <sequence-dir> --fx F [--fy F] [--cx C] [--cy C]
         [--depth-scale S] [--fps F]
   posture demo [--out <dir>]"

@@ -42,6 +42,23 @@ pub struct RenderConfig {
     /// Output frames of the blend from the T-pose into the first frame of
     /// motion (0: the motion follows the T-pose at once).
     pub tpose_blend: usize,
+    /// Which joints `joints.csv` holds (default [`GroundTruth::InView`]).
+    pub truth: GroundTruth,
+}
+
+/// Which ground-truth joints a rendered sequence's `joints.csv` holds.
+///
+/// The CMU walks travel 4-5 m and leave a fixed camera's view; a joint no
+/// depth camera could see there says nothing about a tracker, and the
+/// format does not score a joint without a row.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum GroundTruth {
+    /// Only the joints that project inside the image, in front of the
+    /// camera (a frame with the person wholly out of view has no rows).
+    #[default]
+    InView,
+    /// All 16 joints in every frame, seen or not.
+    All,
 }
 
 /// Root displacement (metres) between BVH frames 0 and 1 above which frame
@@ -53,7 +70,8 @@ impl Default for RenderConfig {
     /// resolution), the default camera 3 m in front at 1 m height tilted 3
     /// degrees down, the rig's own body, Kinect v1 noise, seed 0, 60 fps to
     /// 30 fps, a floor and a wall 1.5 m behind the subject, a T-pose held for
-    /// 10 frames and blended into the motion over 20.
+    /// 10 frames and blended into the motion over 20, ground truth for the
+    /// joints in view.
     fn default() -> Self {
         RenderConfig {
             width: 320,
@@ -70,6 +88,7 @@ impl Default for RenderConfig {
             wall: Some(1.5),
             tpose_hold: 10,
             tpose_blend: 20,
+            truth: GroundTruth::InView,
         }
     }
 }

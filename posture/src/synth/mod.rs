@@ -39,7 +39,7 @@ use std::path::Path;
 
 pub use body::BodyShape;
 pub use bvh::Bvh;
-pub use config::{RenderConfig, DETACHED_FIRST_FRAME_JUMP};
+pub use config::{GroundTruth, RenderConfig, DETACHED_FIRST_FRAME_JUMP};
 pub use mapping::HEAD_CENTRE_ABOVE_HEAD_BONE;
 pub use noise::NoiseModel;
 pub use placement::CameraPlacement;
@@ -72,7 +72,8 @@ pub struct RenderSummary {
 
 /// Renders every frame of `bvh` with `cfg` into a new sequence folder
 /// `out_dir`: `intrinsics.json`, `depth/NNNNNN.png`, `background.png`,
-/// `joints.csv` (all 16 joints every frame, camera frame) and
+/// `joints.csv` (camera frame; the joints in view, or all 16 every frame,
+/// as [`RenderConfig::truth`] says) and
 /// `sequence.json` (fps, floor plane, provenance). A folder that already
 /// holds a sequence is refused ([`SequenceWriter::create`]); see
 /// [`rerender_sequence`] to replace it.
@@ -139,7 +140,7 @@ fn render_into(
             range = (range.0.min(hip.z), range.1.max(hip.z));
         }
         in_view += usize::from(scene.joints_in_view(i)?);
-        joints.push((n, frame.joints));
+        joints.push((n, scene.truth(i)?));
     }
     writer.finish(Some(&joints), None)?;
     Ok(RenderSummary {

@@ -1,12 +1,12 @@
 //! A posed body, a floor and a wall seen by a pinhole depth camera.
 
-use glam::DVec3;
+use glam::{DVec3, Vec3};
 use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;
 
 use super::body::{capsules, Capsule, CapsuleF};
 use super::bvh::Bvh;
-use super::config::{RenderConfig, DETACHED_FIRST_FRAME_JUMP};
+use super::config::{GroundTruth, RenderConfig, DETACHED_FIRST_FRAME_JUMP};
 use super::mapping::{lm, Landmarks};
 use super::placement::CameraPose;
 use super::render::Rays;
@@ -284,11 +284,28 @@ impl SyntheticScene {
     /// front of the camera.
     pub fn joints_in_view(&self, i: usize) -> Result<bool, Error> {
         let j = self.joints(i)?;
+        Ok(j.joints.iter().flatten().all(|p| self.sees(*p)))
+    }
+
+    /// The ground truth of output frame `i` that the sequence's `joints.csv`
+    /// holds: every joint, or those in view, as [`RenderConfig::truth`]
+    /// says.
+    pub fn truth(&self, i: usize) -> Result<JointSet, Error> {
+        let mut j = self.joints(i)?;
+        if self.cfg.truth == GroundTruth::InView {
+            for p in &mut j.joints {
+                *p = p.filter(|p| self.sees(*p));
+            }
+        }
+        Ok(j)
+    }
+
+    /// Whether `p` (camera frame) projects inside the image, in front of
+    /// the camera.
+    fn sees(&self, p: Vec3) -> bool {
         let (w, h) = (f64::from(self.k.width), f64::from(self.k.height));
-        Ok(j.joints.iter().flatten().all(|p| {
-            self.k
-                .project(*p)
-                .is_some_and(|(u, v)| u >= 0.0 && v >= 0.0 && u < w && v < h)
-        }))
+        self.k
+            .project(p)
+            .is_some_and(|(u, v)| u >= 0.0 && v >= 0.0 && u < w && v < h)
     }
 }
