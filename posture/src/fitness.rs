@@ -343,10 +343,14 @@ fn chamfer_distance(occupied: &[f32], w: usize, h: usize) -> Vec<f32> {
 /// silhouette.
 #[derive(Debug, Clone, Default)]
 pub struct Evidence {
+    // The nodes are stored in blocks of up to `BLOCK` nodes near each
+    // other (see `spatial_order`); `pos[i]` is where input node `i` went.
     xs: Vec<f32>,
     ys: Vec<f32>,
     zs: Vec<f32>,
     weights: Vec<f32>,
+    pos: Vec<u32>,
+    blocks: Vec<Block>,
     weight_sum: f32,
     silhouette: Silhouette,
     /// The floor the person stands on, when the foreground reaches it.
@@ -373,20 +377,37 @@ impl Evidence {
                 what: "GNG node position".into(),
             });
         }
-        let weights: Vec<f32> = degrees
-            .iter()
-            .map(|&k| match weighting {
-                NodeWeighting::Uniform => 1.0,
-                NodeWeighting::Degree => k as f32,
-                NodeWeighting::InverseDegree => 1.0 / k.max(1) as f32,
-            })
-            .collect();
-        let weight_sum = weights.iter().sum::<f32>().max(1e-6);
+        let weight = |k: usize| match weighting {
+            NodeWeighting::Uniform => 1.0,
+            NodeWeighting::Degree => k as f32,
+            NodeWeighting::InverseDegree => 1.0 / k.max(1) as f32,
+        };
+        let mut order: Vec<u32> = (0..nodes.len() as u32).collect();
+        let mut blocks = Vec::with_capacity(nodes.len().div_ceil(BLOCK));
+        spatial_order(nodes, &mut order, &mut blocks);
+        let mut pos = vec![0u32; nodes.len()];
+        for (k, &i) in order.iter().enumerate() {
+            pos[i as usize] = k as u32;
+        }
+        // Coordinates padded to whole blocks with a far-away node that no
+        // cylinder reaches.
+        let padded = nodes.len().div_ceil(BLOCK) * BLOCK;
+        let gather = |f: &dyn Fn(usize) -> f32, pad: Option<f32>| -> Vec<f32> {
+            let mut v: Vec<f32> = order.iter().map(|&i| f(i as usize)).collect();
+            if let Some(p) = pad {
+                v.resize(padded, p);
+            }
+            v
+        };
+        let weights = gather(&|i| weight(degrees[i]), None);
+        let weight_sum = degrees.iter().map(|&k| weight(k)).sum::<f32>().max(1e-6);
         Ok(Evidence {
-            xs: nodes.iter().map(|p| p.x).collect(),
-            ys: nodes.iter().map(|p| p.y).collect(),
-            zs: nodes.iter().map(|p| p.z).collect(),
+            xs: gather(&|i| nodes[i].x, Some(FAR)),
+            ys: gather(&|i| nodes[i].y, Some(FAR)),
+            zs: gather(&|i| nodes[i].z, Some(FAR)),
             weights,
+            pos,
+            blocks,
             weight_sum,
             silhouette: silhouette.unwrap_or_default(),
             ground: None,
@@ -411,24 +432,90 @@ impl Evidence {
     /// Number of nodes.
     #[must_use]
     pub fn node_count(&self) -> usize {
+        self.weights.len()
+    }
+
+    /// Length of the stored (block-padded) coordinate arrays.
+    fn stored_len(&self) -> usize {
         self.xs.len()
     }
 
-    /// Node `i`'s position.
+    /// The position of node `i` (in the order given to [`Evidence::new`]).
+    ///
+    /// # Panics
+    /// If `i` is not below [`Evidence::node_count`].
     #[must_use]
     pub fn node(&self, i: usize) -> Vec3 {
-        Vec3::new(self.xs[i], self.ys[i], self.zs[i])
+        self.at(self.pos[i] as usize)
+    }
+
+    /// The node stored at `k` (the evidence's own order).
+    fn at(&self, k: usize) -> Vec3 {
+        Vec3::new(self.xs[k], self.ys[k], self.zs[k])
     }
 
     /// The centroid of the nodes (ERRATA 17: it seeds the root position).
     #[must_use]
     pub fn centroid(&self) -> Option<Vec3> {
-        let n = self.xs.len();
+        let n = self.node_count();
         (n > 0).then(|| {
-            let s = |v: &[f32]| v.iter().sum::<f32>() / n as f32;
+            // In input order, like every sum over the nodes.
+            let s = |v: &[f32]| self.pos.iter().map(|&k| v[k as usize]).sum::<f32>() / n as f32;
             Vec3::new(s(&self.xs), s(&self.ys), s(&self.zs))
         })
     }
+}
+
+/// Nodes per block of [`Evidence`]: one AVX2 vector of `f32`.
+const BLOCK: usize = 8;
+
+/// Coordinate of the padding nodes that fill the last block (metres): far
+/// beyond every cylinder's reach, small enough to square in `f32`.
+const FAR: f32 = 1.0e6;
+
+/// The bounding box of one block of stored nodes (block `k` holds nodes
+/// `k * BLOCK ..`): the node loop skips a link's cylinder for every block
+/// its reach cannot touch.
+#[derive(Debug, Clone, Copy, Default)]
+struct Block {
+    lo: Vec3,
+    hi: Vec3,
+}
+
+/// Orders `idx` (indices into `nodes`) into blocks of [`BLOCK`] nearby
+/// nodes by recursive halving along the widest axis of their bounding box
+/// (a k-d tree's leaves), appending the blocks' boxes to `blocks`. Ties
+/// break by index, so the order depends only on the input.
+fn spatial_order(nodes: &[Vec3], idx: &mut [u32], blocks: &mut Vec<Block>) {
+    if idx.is_empty() {
+        return;
+    }
+    let (lo, hi) = idx.iter().fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |(lo, hi), &i| (lo.min(nodes[i as usize]), hi.max(nodes[i as usize])),
+    );
+    if idx.len() <= BLOCK {
+        blocks.push(Block { lo, hi });
+        return;
+    }
+    let extent = hi - lo;
+    let axis = if extent.x >= extent.y && extent.x >= extent.z {
+        0
+    } else if extent.y >= extent.z {
+        1
+    } else {
+        2
+    };
+    idx.sort_unstable_by(|&a, &b| {
+        nodes[a as usize][axis]
+            .total_cmp(&nodes[b as usize][axis])
+            .then(a.cmp(&b))
+    });
+    // Whole blocks on the left, so only the last block is short.
+    let left = (idx.len().div_ceil(BLOCK) / 2) * BLOCK;
+    let (l, r) = idx.split_at_mut(left);
+    spatial_order(nodes, l, blocks);
+    spatial_order(nodes, r, blocks);
 }
 
 /// Reusable buffers of one evaluator (one per thread).
@@ -436,6 +523,8 @@ impl Evidence {
 pub struct Scratch {
     best: Vec<f32>,
     segments: Vec<Segment>,
+    /// Weighted node scores, in the evidence's stored order.
+    terms: Vec<f32>,
 }
 
 /// exp(-x) for x >= 0 by (1 - x/256)^256: vectorisable, absolute error below
@@ -457,9 +546,39 @@ struct Segment {
     inv_len2: f32,
     rho: f32,
     reach2: f32,
+    /// Bounding box of the points within reach of the axis.
+    lo: Vec3,
+    hi: Vec3,
 }
 
 impl Segment {
+    /// The segment `a`–`a + ab` scoring nodes within `reach` of its axis
+    /// against the surface at `rho` from it.
+    fn new(a: Vec3, ab: Vec3, rho: f32, reach: f32) -> Self {
+        let b = a + ab;
+        Segment {
+            a,
+            ab,
+            inv_len2: 1.0 / ab.length_squared().max(1e-12),
+            rho,
+            reach2: reach * reach,
+            lo: a.min(b) - Vec3::splat(reach),
+            hi: a.max(b) + Vec3::splat(reach),
+        }
+    }
+
+    /// Whether every node of `b` is beyond this segment's reach, by
+    /// bounding boxes.
+    #[inline(always)]
+    fn misses(&self, b: &Block) -> bool {
+        self.lo.x > b.hi.x
+            || self.hi.x < b.lo.x
+            || self.lo.y > b.hi.y
+            || self.hi.y < b.lo.y
+            || self.lo.z > b.hi.z
+            || self.hi.z < b.lo.z
+    }
+
     /// The distance of one node that the node loop of [`nearest_cylinder`]
     /// computes for whole arrays: `|r - rho|` inside the cylinder, `OUTSIDE`
     /// beyond it.
@@ -608,14 +727,7 @@ fn fill_segments(
             FitnessForm::Surface => l.kind.radius_ratio() * body_height,
             _ => 0.0,
         };
-        let reach = rho + params.cutoff;
-        Segment {
-            a,
-            ab,
-            inv_len2: 1.0 / ab.length_squared().max(1e-12),
-            rho,
-            reach2: reach * reach,
-        }
+        Segment::new(a, ab, rho, rho + params.cutoff)
     }));
 }
 
@@ -654,29 +766,46 @@ unsafe fn nearest_cylinder_avx2(segs: &[Segment], ev: &Evidence, best: &mut [f32
 
 #[inline(always)]
 fn nearest_cylinder_portable(segs: &[Segment], ev: &Evidence, best: &mut [f32]) {
-    let n = best.len();
-    let (xs, ys, zs) = (&ev.xs[..n], &ev.ys[..n], &ev.zs[..n]);
-    for s in segs {
-        for i in 0..n {
-            let e = s.surface_distance(xs[i], ys[i], zs[i]);
-            best[i] = if e < best[i] { e } else { best[i] };
+    let lanes = ev
+        .xs
+        .chunks_exact(BLOCK)
+        .zip(ev.ys.chunks_exact(BLOCK))
+        .zip(ev.zs.chunks_exact(BLOCK))
+        .zip(best.chunks_exact_mut(BLOCK));
+    for (b, (((xs, ys), zs), best)) in ev.blocks.iter().zip(lanes) {
+        let mut d = [OUTSIDE; BLOCK];
+        d.copy_from_slice(best);
+        for s in segs {
+            // A node beyond the reach would score `OUTSIDE`, which the
+            // minimum ignores: skipping the block changes nothing.
+            if s.misses(b) {
+                continue;
+            }
+            for i in 0..BLOCK {
+                let e = s.surface_distance(xs[i], ys[i], zs[i]);
+                d[i] = if e < d[i] { e } else { d[i] };
+            }
         }
+        best.copy_from_slice(&d);
     }
 }
 
 /// Eq. 22 over per-node distances, divided by the total weight (so the
 /// value does not depend on the node count).
-fn score_nodes(params: &FitnessParams, best: &[f32], ev: &Evidence) -> f32 {
+fn score_nodes(params: &FitnessParams, best: &[f32], ev: &Evidence, terms: &mut Vec<f32>) -> f32 {
     let inv_two_sigma2 = 1.0 / (2.0 * params.sigma * params.sigma);
-    let mut sum = 0.0f32;
-    for (e, w) in best.iter().zip(&ev.weights) {
+    terms.clear();
+    terms.extend(best.iter().zip(&ev.weights).map(|(e, w)| {
         let d = if *e < OUTSIDE {
             1.0 - exp_neg(e * e * inv_two_sigma2)
         } else {
             params.tau
         };
-        sum += w * d;
-    }
+        w * d
+    }));
+    // Summed in the order the nodes were given, so that the cost does not
+    // depend on how they are stored.
+    let sum = ev.pos.iter().fold(0.0f32, |s, &k| s + terms[k as usize]);
     sum / ev.weight_sum
 }
 
@@ -695,9 +824,9 @@ fn data_term(
     }
     fill_segments(params, links, body_height, points, &mut scratch.segments);
     scratch.best.clear();
-    scratch.best.resize(n, OUTSIDE);
+    scratch.best.resize(ev.stored_len(), OUTSIDE);
     nearest_cylinder(&scratch.segments, ev, &mut scratch.best);
-    score_nodes(params, &scratch.best, ev)
+    score_nodes(params, &scratch.best, ev, &mut scratch.terms)
 }
 
 /// The part of a pose's cost that a search over a few links leaves fixed:
@@ -737,7 +866,7 @@ impl PartialBase {
             .collect();
         let mut segs = Vec::new();
         fill_segments(params, &fixed, body_height, points, &mut segs);
-        let mut best = vec![OUTSIDE; ev.node_count()];
+        let mut best = vec![OUTSIDE; ev.stored_len()];
         nearest_cylinder(&segs, ev, &mut best);
         let (coverage_sum, coverage_count) = coverage_sums(params, &fixed, body_height, points, ev);
         PartialBase {
@@ -774,7 +903,7 @@ pub fn cost_partial(
         scratch.best.clear();
         scratch.best.extend_from_slice(&base.best);
         nearest_cylinder(&scratch.segments, ev, &mut scratch.best);
-        score_nodes(params, &scratch.best, ev)
+        score_nodes(params, &scratch.best, ev, &mut scratch.terms)
     };
     let data = data
         + collision_term(params, points, body_height)
@@ -797,7 +926,7 @@ fn literal_term(params: &FitnessParams, points: &[Vec3], ev: &Evidence) -> f32 {
     let inv_two_sigma2 = 1.0 / (2.0 * params.sigma * params.sigma);
     let k2 = params.cutoff * params.cutoff;
     let mut sum = 0.0f32;
-    for i in 0..ev.node_count() {
+    for (i, &k) in ev.pos.iter().enumerate() {
         let g = ev.node(i);
         let r2 = points[..16]
             .iter()
@@ -808,7 +937,7 @@ fn literal_term(params: &FitnessParams, points: &[Vec3], ev: &Evidence) -> f32 {
         } else {
             params.tau
         };
-        sum += ev.weights[i] * d;
+        sum += ev.weights[k as usize] * d;
     }
     sum / ev.weight_sum
 }
@@ -879,7 +1008,7 @@ pub fn link_support(
     fill_segments(&surface, body.links(), body_height, points, &mut segs);
     let mut nodes = vec![0usize; body.links().len()];
     for i in 0..ev.node_count() {
-        let g = ev.node(i);
+        let g = ev.at(i);
         let mut best = (OUTSIDE, usize::MAX);
         for (k, seg) in segs.iter().enumerate() {
             let e = seg.score_distance(g);
@@ -975,6 +1104,39 @@ mod tests {
     }
 
     #[test]
+    fn nodes_are_stored_in_bounded_blocks_and_found_in_input_order() {
+        let mut seed = 7u32;
+        let mut next = || {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (seed >> 8) as f32 / (1u32 << 24) as f32
+        };
+        let nodes: Vec<Vec3> = (0..77)
+            .map(|_| Vec3::new(next(), next() * 2.0, 3.0 + next()))
+            .collect();
+        let degrees: Vec<usize> = (0..nodes.len()).map(|i| 1 + i % 4).collect();
+        let ev = Evidence::new(&nodes, &degrees, NodeWeighting::Degree, None).unwrap();
+        for (i, p) in nodes.iter().enumerate() {
+            assert_eq!(ev.node(i), *p);
+            assert_eq!(ev.weights[ev.pos[i] as usize], degrees[i] as f32);
+        }
+        // one box per block of BLOCK stored nodes, bounding its nodes; the
+        // padding that fills the last block lies outside every box
+        assert_eq!(ev.blocks.len(), nodes.len().div_ceil(BLOCK));
+        assert_eq!(ev.stored_len(), ev.blocks.len() * BLOCK);
+        for k in 0..ev.stored_len() {
+            let b = ev.blocks[k / BLOCK];
+            let g = ev.at(k);
+            let inside = g.cmpge(b.lo).all() && g.cmple(b.hi).all();
+            assert_eq!(inside, k < nodes.len(), "stored node {k}");
+        }
+        // the boxes are a k-d tree's disjoint leaves: together no larger
+        // than the cloud's box (eight random nodes span about half of it)
+        let volume = |lo: Vec3, hi: Vec3| (hi - lo).max(Vec3::ZERO).element_product();
+        let total: f32 = ev.blocks.iter().map(|b| volume(b.lo, b.hi)).sum();
+        assert!(total <= volume(Vec3::new(0.0, 0.0, 3.0), Vec3::new(1.0, 2.0, 4.0)));
+    }
+
+    #[test]
     fn weights_follow_the_degree() {
         let nodes = [Vec3::ZERO, Vec3::X];
         let deg = Evidence::new(&nodes, &[1, 3], NodeWeighting::Degree, None).unwrap();
@@ -1003,22 +1165,17 @@ mod tests {
                 let a = Vec3::new(next(), next() * 2.0, 3.0 + next());
                 let ab = Vec3::new(next(), next(), next()) * 0.6;
                 let rho = 0.03 + 0.05 * (next() + 0.5);
-                Segment {
-                    a,
-                    ab,
-                    inv_len2: 1.0 / ab.length_squared().max(1e-12),
-                    rho,
-                    reach2: (rho + 0.12) * (rho + 0.12),
-                }
+                Segment::new(a, ab, rho, rho + 0.12)
             })
             .collect();
-        let mut dispatched = vec![OUTSIDE; nodes.len()];
+        let mut dispatched = vec![OUTSIDE; ev.stored_len()];
         nearest_cylinder(&segs, &ev, &mut dispatched);
-        let mut portable = vec![OUTSIDE; nodes.len()];
+        let mut portable = vec![OUTSIDE; ev.stored_len()];
         nearest_cylinder_portable(&segs, &ev, &mut portable);
-        let scalar: Vec<f32> = nodes
-            .iter()
-            .map(|&g| {
+        // every node against every segment, no blocks skipped
+        let scalar: Vec<f32> = (0..nodes.len())
+            .map(|k| {
+                let g = ev.at(k);
                 segs.iter()
                     .map(|s| s.score_distance(g))
                     .fold(OUTSIDE, f32::min)
@@ -1026,9 +1183,12 @@ mod tests {
             .collect();
         let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&dispatched), bits(&portable));
-        assert_eq!(bits(&portable), bits(&scalar));
+        let n = nodes.len();
+        assert_eq!(bits(&portable[..n]), bits(&scalar));
+        // the padding that fills the last block is out of every reach
+        assert!(portable[n..].iter().all(|&d| d == OUTSIDE));
         assert!(portable.iter().any(|&d| d < OUTSIDE), "some node inside");
-        assert!(portable.contains(&OUTSIDE), "some node outside");
+        assert!(portable[..n].contains(&OUTSIDE), "some node outside");
     }
 
     /// A 1.7 m body standing upright (y up), arms hanging 0.2 m out from
