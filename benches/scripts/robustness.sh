@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Renders the CMU clips under cameras, bodies and images the accuracy set
 # (accuracy.sh) does not use, tracks each with `posture evaluate` (default
-# seed, scored after the T-pose prefix) and prints one line per case: a
+# seed, scored after the T-pose prefix, or from the first frame for the
+# cases rendered without one) and prints one line per case: a
 # check that nothing breaks away from the views the defaults were measured
 # on, not a tuning set.
 # Usage: benches/scripts/robustness.sh [out-dir]   (needs ../shared/data/cmu-mocap)
@@ -25,12 +26,17 @@ cases=(
   "back-view|002_06|--yaw 180 --frames 150"
   "no-floor|002_06|--no-floor --frames 120"
   "wall-0.3m-behind|007_01|--wall 0.3 --frames 100"
+  "no-t-pose-bend|002_06|--hold 0 --blend 0 --frames 150"
+  "no-t-pose-walk|007_12|--hold 0 --blend 0 --distance 4.5 --yaw 30 --body-scale 0.9 --camera-height 0.8"
+  "no-t-pose-climb-sit|001_08|--hold 0 --blend 0 --frames 150 --start 100"
 )
 for c in "${cases[@]}"; do
   IFS='|' read -r name clip opts <<<"$c"
   # shellcheck disable=SC2086
   "$bin" render "$data/$clip.bvh" --out "$out/$name" $opts > /dev/null
-  line="$("$bin" evaluate "$out/$name" --skip 30 --quiet)"
+  skip=30
+  [[ "$opts" == *"--hold 0"* ]] && skip=0
+  line="$("$bin" evaluate "$out/$name" --skip "$skip" --quiet)"
   python3 - "$name" "$clip" "$opts" "$line" <<'PY'
 import json, sys
 name, clip, opts, line = sys.argv[1:]

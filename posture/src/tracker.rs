@@ -6,7 +6,10 @@
 //!
 //! Beyond the paper: the initial step searches the person facing the camera
 //! or showing either side to it (three searches; a person with their back
-//! to the camera is fitted facing it, left and right swapped); the
+//! to the camera is fitted facing it, left and right swapped), and when the
+//! T-pose fits poorly (a recording that starts without one) it also fits a
+//! standing pose with an average adult's proportions and keeps it if that
+//! explains the frame clearly better; the
 //! prediction centre extrapolates the last two frames
 //! (damped constant velocity); each frame is searched in stages (root, trunk
 //! and head, then each limb) and the stages run twice; a weak Gaussian prior
@@ -52,6 +55,8 @@ enum Stage {
     Body,
     /// One limb (index into `LIMBS`).
     Limb(usize),
+    /// One limb searched with the initial step's swarm.
+    WideLimb(usize),
 }
 
 /// Walking counts as backwards when its direction is within about 45
@@ -74,6 +79,16 @@ const WALK_FLIP_COST_RATIO: f32 = 1.2;
 /// wrong side costs 2-3 times the right one, and facing the camera 35-40
 /// times.
 const INIT_HEADINGS: [f32; 3] = [0.0, 90.0, -90.0];
+
+/// The initial step keeps a standing fit with an average adult's
+/// proportions instead of the T-pose fit when it costs less than this share
+/// of the T-pose fit's cost (the first frame was no T-pose).
+const STANDING_START_RATIO: f32 = 0.8;
+
+/// Width across the view, as a share of the person's height, above which
+/// the shoulders' band of nodes counts as a person facing the camera (or
+/// turned away) rather than a side (see `Tracker::shows_shoulder_width`).
+const FACING_WIDTH: f32 = 0.2;
 
 /// Length slots that share one scale in the initial step: head (l1),
 /// shoulder width (l2), arm (l3, l4), torso and legs (l5, l7, l8), hip width
@@ -177,8 +192,11 @@ pub struct TrackerParams {
     pub walk_flip_distance: f32,
     /// Tracked frames over which the walking direction is measured.
     pub walk_window: usize,
-    /// Assume the first frame with a person shows a T-pose (the paper's
-    /// initial step). When false, the lengths of an average adult of the
+    /// Try a T-pose in the first frame with a person (the paper's initial
+    /// step, which also measures the link lengths); a T-pose fit costing
+    /// more than [`TrackerParams::recover_cost`] is compared with a
+    /// standing fit, kept if that costs less than 0.8 of it (the frame
+    /// shows no T-pose). When false, the lengths of an average adult of the
     /// observed height are used and the search starts from standing.
     pub tpose_init: bool,
     /// Seed of the tracker's random numbers.
@@ -457,6 +475,8 @@ pub struct Tracker {
     params: TrackerParams,
     body: BodyModel,
     init_pso: Pso,
+    /// Set while the initial step's standing fit runs (see `Stage::WideLimb`).
+    wide_limbs: bool,
     track_pso: Pso,
     limb_pso: Pso,
     rng: Pcg64Mcg,
@@ -517,6 +537,7 @@ impl Tracker {
             params,
             body,
             init_pso,
+            wide_limbs: false,
             track_pso,
             limb_pso,
             rng,
@@ -633,48 +654,139 @@ impl Tracker {
 
     fn initial_step(&mut self, ev: &Evidence, centroid: Vec3) -> Result<Fit, Error> {
         let root = self.root_guess(centroid);
-        let mut template = self.standing_template(root);
-        let mut evaluations = 0;
-        if self.params.tpose_init {
-            template[..N_ANGLES].copy_from_slice(&tpose_angles());
-            // Root and lengths, angles fixed (the paper's initial step). The
-            // lengths are searched in groups that a T-pose can tell apart:
-            // a standing T-pose cannot say where along the straight
-            // trunk-and-leg line the hip joint lies, so torso, thigh and
-            // shank share one scale (and so do upper arm and forearm).
-            let mut free: Vec<Vec<usize>> = (ROOT..SCALES).map(|i| vec![i]).collect();
-            for group in LENGTH_GROUPS {
-                free.push(group.iter().map(|&l| SCALES + l).collect());
-            }
-            // The person may face the camera or either side: one search per
-            // heading in `INIT_HEADINGS` (each covers +-46 degrees), the best
-            // kept.
-            let mut found: Vec<([f32; FULL], f32)> = Vec::with_capacity(INIT_HEADINGS.len());
-            for heading_deg in INIT_HEADINGS {
-                let heading = heading_deg.to_radians();
-                let mut start = template;
-                start[ROOT + 3] = heading;
-                let lo_hi = |i: usize| -> (f64, f64) {
-                    let c = f64::from(start[i]);
-                    match i {
-                        _ if i < ROOT + 3 => (c - 0.5, c + 0.5),
-                        _ if i == ROOT + 3 => (c - 0.8, c + 0.8),
-                        _ if i < SCALES => (-0.35, 0.35),
-                        _ => (0.8, 1.25),
-                    }
-                };
-                let (best, evals, cost) = self.run(ev, &start, &free, lo_hi, None, Stage::Init)?;
-                evaluations += evals;
-                found.push((best, cost));
-            }
-            if let Some((best, _)) = found.into_iter().min_by(|a, b| a.1.total_cmp(&b.1)) {
-                template = best;
-            }
+        if !self.params.tpose_init {
+            let template = self.standing_template(root);
+            self.scales = Some([1.0; N_LENGTHS]);
+            return self.refine(ev, template, 0, TrackStatus::Initialised, true);
         }
+        let mut template = self.standing_template(root);
+        template[..N_ANGLES].copy_from_slice(&tpose_angles());
+        // Root and lengths, angles fixed (the paper's initial step). The
+        // lengths are searched in groups that a T-pose can tell apart: a
+        // standing T-pose cannot say where along the straight trunk-and-leg
+        // line the hip joint lies, so torso, thigh and shank share one
+        // scale (and so do upper arm and forearm).
+        let mut free: Vec<Vec<usize>> = (ROOT..SCALES).map(|i| vec![i]).collect();
+        for group in LENGTH_GROUPS {
+            free.push(group.iter().map(|&l| SCALES + l).collect());
+        }
+        let (template, evaluations) = self.search_headings(ev, &template, &free, &INIT_HEADINGS)?;
         self.scales = Some(template[SCALES..].try_into().unwrap_or([1.0; N_LENGTHS]));
         // Then the angles and root with the lengths fixed.
-        let fit = self.refine(ev, template, evaluations, TrackStatus::Initialised, true)?;
-        Ok(fit)
+        let tpose = self.refine(ev, template, evaluations, TrackStatus::Initialised, true)?;
+        if tpose.cost <= self.params.recover_cost {
+            return Ok(tpose);
+        }
+        // A poor fit: the first frame may show no T-pose (a recording that
+        // starts mid-motion), and a T-pose fitted to a person with the arms
+        // down turns side-on, hiding the arms in depth. So also fit a
+        // standing pose with an average adult's proportions, and keep it
+        // when it explains the frame clearly better.
+        let saved = (
+            self.prev,
+            self.prev2,
+            self.lost,
+            self.last_heading,
+            self.since_trusted,
+            self.scales,
+        );
+        self.scales = Some([1.0; N_LENGTHS]);
+        let standing = self.standing_template(root);
+        let free: Vec<Vec<usize>> = (ROOT..SCALES).map(|i| vec![i]).collect();
+        // A standing person fits side-on nearly as well as facing the
+        // camera (arms and legs can hide along the view), so the width of
+        // the shoulders' band decides which to search.
+        let headings: &[f32] = if self.shows_shoulder_width(ev, centroid) {
+            &INIT_HEADINGS[..1]
+        } else {
+            &INIT_HEADINGS[1..]
+        };
+        let (template, evaluations) = self.search_headings(ev, &standing, &free, headings)?;
+        // The limbs start straight down, far from a stride or a swing: the
+        // first pass searches each with the initial step's swarm.
+        self.wide_limbs = true;
+        let fit = self.refine(ev, template, evaluations, TrackStatus::Initialised, true);
+        self.wide_limbs = false;
+        let mut fit = fit?;
+        if fit.cost < STANDING_START_RATIO * tpose.cost {
+            fit.evaluations += tpose.evaluations;
+            return Ok(fit);
+        }
+        (
+            self.prev,
+            self.prev2,
+            self.lost,
+            self.last_heading,
+            self.since_trusted,
+            self.scales,
+        ) = saved;
+        Ok(Fit {
+            evaluations: tpose.evaluations + fit.evaluations,
+            ..tpose
+        })
+    }
+
+    /// Whether the nodes between 55 % and 85 % of the person's height span
+    /// at least [`FACING_WIDTH`] of the height across the view: the
+    /// shoulders and arms of a person facing the camera (or turned away)
+    /// are about 0.26 H wide, a side seen from the camera about 0.15 H.
+    fn shows_shoulder_width(&self, ev: &Evidence, centroid: Vec3) -> bool {
+        let up = self.body.base() * Vec3::Z;
+        let across = up
+            .cross(centroid.normalize_or(Vec3::Z))
+            .normalize_or(Vec3::X);
+        let n = ev.node_count();
+        let heights: Vec<f32> = (0..n).map(|i| ev.node(i).dot(up)).collect();
+        let (lo, hi) = heights
+            .iter()
+            .fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), &h| {
+                (a.min(h), b.max(h))
+            });
+        let tall = hi - lo;
+        let mut xs: Vec<f32> = (0..n)
+            .filter(|&i| (lo + 0.55 * tall..lo + 0.85 * tall).contains(&heights[i]))
+            .map(|i| ev.node(i).dot(across))
+            .collect();
+        if xs.len() < 4 || tall <= 0.0 {
+            return true;
+        }
+        xs.sort_by(f32::total_cmp);
+        let k = xs.len() / 20;
+        xs[xs.len() - 1 - k] - xs[k] >= FACING_WIDTH * tall
+    }
+
+    /// The initial step's search of the entries `free` of `template` (the
+    /// root and perhaps length scales), once per heading of `headings`
+    /// (degrees, see [`INIT_HEADINGS`]), each covering +-46 degrees.
+    /// Returns the best and the evaluations spent.
+    fn search_headings(
+        &mut self,
+        ev: &Evidence,
+        template: &[f32; FULL],
+        free: &[Vec<usize>],
+        headings: &[f32],
+    ) -> Result<([f32; FULL], usize), Error> {
+        let mut evaluations = 0;
+        let mut best: Option<([f32; FULL], f32)> = None;
+        for &heading_deg in headings {
+            let mut start = *template;
+            start[ROOT + 3] = heading_deg.to_radians();
+            let lo_hi = |i: usize| -> (f64, f64) {
+                let c = f64::from(start[i]);
+                match i {
+                    _ if i < ROOT + 3 => (c - 0.5, c + 0.5),
+                    _ if i == ROOT + 3 => (c - 0.8, c + 0.8),
+                    _ if i < SCALES => (-0.35, 0.35),
+                    _ => (0.8, 1.25),
+                }
+            };
+            let (found, evals, cost) = self.run(ev, &start, free, lo_hi, None, Stage::Init)?;
+            evaluations += evals;
+            if best.is_none_or(|(_, c)| cost < c) {
+                best = Some((found, cost));
+            }
+        }
+        Ok((best.map_or(*template, |(b, _)| b), evaluations))
     }
 
     fn reacquire(&mut self, ev: &Evidence, centroid: Vec3) -> Result<Fit, Error> {
@@ -847,8 +959,12 @@ impl Tracker {
             // Stage 2: each limb.
             for (li, limb) in LIMBS.iter().enumerate() {
                 let free: Vec<Vec<usize>> = limb.iter().map(|&i| vec![i]).collect();
-                let (b, evals, c) =
-                    self.stage(ev, &best, &free, angle_spread * 1.5, k, Stage::Limb(li))?;
+                let which = if self.wide_limbs && pass == 0 {
+                    Stage::WideLimb(li)
+                } else {
+                    Stage::Limb(li)
+                };
+                let (b, evals, c) = self.stage(ev, &best, &free, angle_spread * 1.5, k, which)?;
                 total += evals;
                 best = b;
                 best_cost = c;
@@ -940,7 +1056,9 @@ impl Tracker {
             .collect();
         let bounds = Bounds::new(lo, hi)?;
         let partial = match which {
-            Stage::Limb(li) if self.params.fitness.form != FitnessForm::Literal => {
+            Stage::Limb(li) | Stage::WideLimb(li)
+                if self.params.fitness.form != FitnessForm::Literal =>
+            {
                 let pts = self.points_of(template);
                 let moving = self.body.limb_links(li);
                 Some(PartialBase::new(
@@ -969,7 +1087,9 @@ impl Tracker {
             partial,
             // The initial step and the fresh searches have no prediction.
             prior: match (which, spread) {
-                (Stage::Body | Stage::Limb(_), Some(s)) if self.params.motion_prior > 0.0 => {
+                (Stage::Body | Stage::Limb(_) | Stage::WideLimb(_), Some(s))
+                    if self.params.motion_prior > 0.0 =>
+                {
                     Some(MotionPrior {
                         centre: centre.clone(),
                         inv_spread: s.iter().map(|v| 1.0 / v.max(1e-9)).collect(),
@@ -983,6 +1103,7 @@ impl Tracker {
             Stage::Init => &self.init_pso,
             Stage::Body => &self.track_pso,
             Stage::Limb(_) => &self.limb_pso,
+            Stage::WideLimb(_) => &self.init_pso,
         };
         let default_spread: Vec<f64>;
         let spread = match spread {

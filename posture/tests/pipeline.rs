@@ -325,3 +325,39 @@ fn the_stance_term_puts_the_supporting_foot_on_the_floor() {
     assert!(with < 0.03, "with the stance term: {with} m");
     assert!(with < without, "with {with} m, without {without} m");
 }
+
+#[test]
+fn a_first_frame_without_a_t_pose_is_fitted_standing() {
+    // The bundled walk from its first frame of motion, no T-pose before it:
+    // the person stands with the arms down. A T-pose fitted to that turns
+    // side-on (the arms then point along the view, hidden in depth); the
+    // initial step must see that the T-pose fits poorly and fit a standing
+    // pose instead.
+    let cfg = RenderConfig {
+        max_frames: Some(2),
+        tpose_hold: 0,
+        tpose_blend: 0,
+        ..RenderConfig::default()
+    };
+    let scene = SyntheticScene::new(&bundled_clip(), &cfg).unwrap();
+    let f = scene.render(0).unwrap();
+    let mut worst: f32 = 0.0;
+    for seed in 1..=4 {
+        let mut p = pipeline(&scene, seed);
+        let out = p.process(&f.depth).unwrap();
+        assert_eq!(out.status, TrackStatus::Initialised, "seed {seed}");
+        let e = frame_error(&out, &f.joints);
+        let s = out.skeleton.as_ref().unwrap();
+        // facing the camera: the left shoulder on the image's right (+x)
+        let across = s.get(Joint::LeftShoulder) - s.get(Joint::RightShoulder);
+        assert!(
+            across.x > 0.7 * across.length(),
+            "seed {seed}: shoulders {across:?}, error {e} m"
+        );
+        worst = worst.max(e);
+    }
+    // measured 10-14 cm (an average adult's proportions, not the CMU
+    // subject's); the side-on T-pose fit of the T-pose-only initial step is
+    // 34 cm at seed 1
+    assert!(worst < 0.18, "worst first-frame error {worst} m");
+}
