@@ -335,6 +335,18 @@ pub struct Fit {
     pub evaluations: usize,
 }
 
+/// The tracker's memory of past fits, saved around a trial search (see
+/// `Tracker::saved_state`).
+#[derive(Debug, Clone, Copy)]
+struct SavedState {
+    prev: Option<[f32; FULL]>,
+    prev2: Option<[f32; FULL]>,
+    lost: bool,
+    last_heading: Option<f32>,
+    since_trusted: usize,
+    scales: Option<[f32; N_LENGTHS]>,
+}
+
 /// A PSO problem over some entries of a full parameter vector.
 struct PoseProblem<'a> {
     body: &'a BodyModel,
@@ -682,14 +694,7 @@ impl Tracker {
         // down turns side-on, hiding the arms in depth. So also fit a
         // standing pose with an average adult's proportions, and keep it
         // when it explains the frame clearly better.
-        let saved = (
-            self.prev,
-            self.prev2,
-            self.lost,
-            self.last_heading,
-            self.since_trusted,
-            self.scales,
-        );
+        let saved = self.saved_state();
         self.scales = Some([1.0; N_LENGTHS]);
         let standing = self.standing_template(root);
         let free: Vec<Vec<usize>> = (ROOT..SCALES).map(|i| vec![i]).collect();
@@ -712,18 +717,32 @@ impl Tracker {
             fit.evaluations += tpose.evaluations;
             return Ok(fit);
         }
-        (
-            self.prev,
-            self.prev2,
-            self.lost,
-            self.last_heading,
-            self.since_trusted,
-            self.scales,
-        ) = saved;
+        self.restore_state(saved);
         Ok(Fit {
             evaluations: tpose.evaluations + fit.evaluations,
             ..tpose
         })
+    }
+
+    /// What a trial search may change and a rejected one must put back.
+    fn saved_state(&self) -> SavedState {
+        SavedState {
+            prev: self.prev,
+            prev2: self.prev2,
+            lost: self.lost,
+            last_heading: self.last_heading,
+            since_trusted: self.since_trusted,
+            scales: self.scales,
+        }
+    }
+
+    fn restore_state(&mut self, s: SavedState) {
+        self.prev = s.prev;
+        self.prev2 = s.prev2;
+        self.lost = s.lost;
+        self.last_heading = s.last_heading;
+        self.since_trusted = s.since_trusted;
+        self.scales = s.scales;
     }
 
     /// Whether the nodes between 55 % and 85 % of the person's height span
@@ -892,13 +911,7 @@ impl Tracker {
         let Some(heading) = self.prev.map(|p| p[ROOT + 3]) else {
             return Ok(fit);
         };
-        let saved = (
-            self.prev,
-            self.prev2,
-            self.lost,
-            self.last_heading,
-            self.since_trusted,
-        );
+        let saved = self.saved_state();
         self.last_heading = Some(heading + std::f32::consts::PI);
         self.since_trusted = 0;
         let mut turned = self.reacquire(ev, centroid)?;
@@ -907,13 +920,7 @@ impl Tracker {
             self.prev2 = None;
             return Ok(turned);
         }
-        (
-            self.prev,
-            self.prev2,
-            self.lost,
-            self.last_heading,
-            self.since_trusted,
-        ) = saved;
+        self.restore_state(saved);
         Ok(Fit {
             evaluations: turned.evaluations,
             ..fit
