@@ -562,8 +562,10 @@ impl Segment {
             inv_len2: 1.0 / ab.length_squared().max(1e-12),
             rho,
             reach2: reach * reach,
-            lo: a.min(b) - Vec3::splat(reach),
-            hi: a.max(b) + Vec3::splat(reach),
+            // A hair wider than the reach, so that rounding can never put
+            // a node the distance test accepts outside the box.
+            lo: a.min(b) - Vec3::splat(reach * (1.0 + 1e-5) + 1e-6),
+            hi: a.max(b) + Vec3::splat(reach * (1.0 + 1e-5) + 1e-6),
         }
     }
 
@@ -900,6 +902,7 @@ pub fn cost_partial(
             points,
             &mut scratch.segments,
         );
+        debug_assert_eq!(base.best.len(), ev.stored_len(), "base from other evidence");
         scratch.best.clear();
         scratch.best.extend_from_slice(&base.best);
         nearest_cylinder(&scratch.segments, ev, &mut scratch.best);

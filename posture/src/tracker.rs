@@ -149,7 +149,9 @@ pub struct TrackerParams {
     /// A fit with a cost above this is declared lost.
     pub lost_cost: f32,
     /// A tracked fit with a cost above this also gets a fresh search from a
-    /// standing pose; the better of the two is kept.
+    /// standing pose; the better of the two is kept. A T-pose fit of the
+    /// initial step above it is compared with a standing fit (see
+    /// [`TrackerParams::tpose_init`]).
     pub recover_cost: f32,
     /// A tracked fit whose cost exceeds this multiple of the running mean
     /// cost of recent frames also gets the fresh search (a relative test
@@ -801,7 +803,7 @@ impl Tracker {
             };
             let (found, evals, cost) = self.run(ev, &start, free, lo_hi, None, Stage::Init)?;
             evaluations += evals;
-            if best.is_none_or(|(_, c)| cost < c) {
+            if best.is_none_or(|(_, c)| cost.total_cmp(&c).is_lt()) {
                 best = Some((found, cost));
             }
         }
@@ -1092,7 +1094,9 @@ impl Tracker {
             fk: Vec::new(),
             points: vec![Vec3::ZERO; self.body.point_count()],
             partial,
-            // The initial step and the fresh searches have no prediction.
+            // The root searches of the initial step and of the fresh
+            // searches (`Stage::Init`) have no prediction; their later
+            // stages, searched wider, have a weaker prior.
             prior: match (which, spread) {
                 (Stage::Body | Stage::Limb(_) | Stage::WideLimb(_), Some(s))
                     if self.params.motion_prior > 0.0 =>

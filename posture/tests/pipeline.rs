@@ -356,8 +356,55 @@ fn a_first_frame_without_a_t_pose_is_fitted_standing() {
         );
         worst = worst.max(e);
     }
+    // and seen from the side it is fitted side-on
+    let side = SyntheticScene::new(
+        &bundled_clip(),
+        &RenderConfig {
+            camera: posture::CameraPlacement {
+                yaw_deg: 90.0,
+                ..posture::CameraPlacement::default()
+            },
+            ..cfg
+        },
+    )
+    .unwrap();
+    let g = side.render(0).unwrap();
+    let out = pipeline(&side, 1).process(&g.depth).unwrap();
+    let s = out.skeleton.as_ref().unwrap();
+    let across = s.get(Joint::LeftShoulder) - s.get(Joint::RightShoulder);
+    assert!(
+        across.z.abs() > 0.7 * across.length(),
+        "side view: shoulders {across:?}, error {} m",
+        frame_error(&out, &g.joints)
+    );
     // measured 10-14 cm (an average adult's proportions, not the CMU
     // subject's); the side-on T-pose fit of the T-pose-only initial step is
     // 34 cm at seed 1
     assert!(worst < 0.18, "worst first-frame error {worst} m");
+}
+
+#[test]
+fn a_t_pose_kept_after_the_standing_check_is_the_same_fit() {
+    // Forcing the standing check on a real T-pose (recover_cost near 0):
+    // the standing fit loses and the T-pose fit is kept as it was, with
+    // its measured lengths; only the evaluations spent differ.
+    let scene = scene(1, 3);
+    let f = scene.render(0).unwrap();
+    let run = |recover_cost: f32| {
+        let mut params = PipelineParams::default();
+        params.tracker.seed = 11;
+        params.tracker.recover_cost = recover_cost;
+        let mut p = pipeline_with(&scene, params);
+        let out = p.process(&f.depth).unwrap();
+        (out, p.tracker().lengths())
+    };
+    let (plain, plain_lengths) = run(f32::MAX);
+    let (checked, checked_lengths) = run(1e-6);
+    assert_eq!(checked.status, TrackStatus::Initialised);
+    assert_eq!(
+        checked.skeleton.unwrap().joints,
+        plain.skeleton.unwrap().joints
+    );
+    assert_eq!(checked_lengths, plain_lengths);
+    assert!(checked.evaluations > plain.evaluations);
 }

@@ -106,7 +106,7 @@ fn render_into(
     let source = format!(
         "synthetic: {} rendered by posture::synth (capsule body, height x{}, girth x{}; camera {} m \
          away, {} m high, yaw {} deg, pitch {} deg; seed {}); frames 0-{} are a T-pose and its \
-         blend into the motion, then BVH frames {}.. every {}",
+         blend into the motion, then BVH frames {}.. every {}; joints.csv: {}",
         bvh.path().display(),
         cfg.body.height_scale,
         cfg.body.girth_scale,
@@ -118,6 +118,10 @@ fn render_into(
         scene.tpose_frames().saturating_sub(1),
         scene.source_frame(scene.tpose_frames()).unwrap_or(0),
         cfg.frame_step,
+        match cfg.truth {
+            GroundTruth::InView => "the joints in view",
+            GroundTruth::All => "every joint",
+        },
     );
     let meta = SequenceMeta {
         fps: Some(scene.fps()),
