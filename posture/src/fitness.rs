@@ -150,30 +150,24 @@ impl FitnessParams {
 
     /// Checks every constant.
     pub fn validate(&self) -> Result<(), Error> {
-        let pos = |name: &'static str, v: f32| {
-            if v.is_finite() && v > 0.0 {
+        // `v` finite and > 0, or >= 0 where zero switches a term off.
+        let check = |name: &'static str, v: f32, zero_ok: bool| {
+            if v.is_finite() && (v > 0.0 || (zero_ok && v == 0.0)) {
                 Ok(())
             } else {
+                let bound = if zero_ok { ">= 0" } else { "> 0" };
                 Err(Error::InvalidParameter {
                     name,
-                    reason: format!("must be finite and > 0, got {v}"),
+                    reason: format!("must be finite and {bound}, got {v}"),
                 })
             }
         };
+        let pos = |name, v| check(name, v, false);
+        let weight = |name, v| check(name, v, true);
         pos("sigma", self.sigma)?;
         pos("cutoff", self.cutoff)?;
         pos("tau", self.tau)?;
         pos("coverage_scale", self.coverage_scale)?;
-        let weight = |name: &'static str, v: f32| {
-            if v.is_finite() && v >= 0.0 {
-                Ok(())
-            } else {
-                Err(Error::InvalidParameter {
-                    name,
-                    reason: format!("must be finite and >= 0, got {v}"),
-                })
-            }
-        };
         weight("collision_weight", self.collision_weight)?;
         weight("stance_weight", self.stance_weight)?;
         weight("coverage_weight", self.coverage_weight)?;

@@ -48,6 +48,19 @@ const LIMBS: [[usize; 4]; 4] = [
     [16, 17, 18, 19],
 ];
 
+/// How far [`Tracker::refine`] searches from its starting pose.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Reach {
+    /// Around a prediction (tracking).
+    Near,
+    /// Three times wider, with the initial step's swarm for the trunk's
+    /// first pass (fresh searches).
+    Wide,
+    /// As `Wide`, and the limbs' first pass with that swarm too (a
+    /// standing start, whose limbs begin straight down).
+    WideLimbs,
+}
+
 /// Which swarm a search uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Stage {
@@ -55,7 +68,7 @@ enum Stage {
     Body,
     /// One limb (index into `LIMBS`).
     Limb(usize),
-    /// One limb searched with the initial step's swarm.
+    /// One limb searched with the initial step's swarm ([`Reach::WideLimbs`]).
     WideLimb(usize),
 }
 
@@ -489,8 +502,6 @@ pub struct Tracker {
     params: TrackerParams,
     body: BodyModel,
     init_pso: Pso,
-    /// Set while the initial step's standing fit runs (see `Stage::WideLimb`).
-    wide_limbs: bool,
     track_pso: Pso,
     limb_pso: Pso,
     rng: Pcg64Mcg,
@@ -551,7 +562,6 @@ impl Tracker {
             params,
             body,
             init_pso,
-            wide_limbs: false,
             track_pso,
             limb_pso,
             rng,
@@ -671,7 +681,7 @@ impl Tracker {
         if !self.params.tpose_init {
             let template = self.standing_template(root);
             self.scales = Some([1.0; N_LENGTHS]);
-            return self.refine(ev, template, 0, TrackStatus::Initialised, true);
+            return self.refine(ev, template, 0, TrackStatus::Initialised, Reach::Wide);
         }
         let mut template = self.standing_template(root);
         template[..N_ANGLES].copy_from_slice(&tpose_angles());
@@ -687,7 +697,13 @@ impl Tracker {
         let (template, evaluations) = self.search_headings(ev, &template, &free, &INIT_HEADINGS)?;
         self.scales = Some(template[SCALES..].try_into().unwrap_or([1.0; N_LENGTHS]));
         // Then the angles and root with the lengths fixed.
-        let tpose = self.refine(ev, template, evaluations, TrackStatus::Initialised, true)?;
+        let tpose = self.refine(
+            ev,
+            template,
+            evaluations,
+            TrackStatus::Initialised,
+            Reach::Wide,
+        )?;
         if tpose.cost <= self.params.recover_cost {
             return Ok(tpose);
         }
@@ -711,10 +727,13 @@ impl Tracker {
         let (template, evaluations) = self.search_headings(ev, &standing, &free, headings)?;
         // The limbs start straight down, far from a stride or a swing: the
         // first pass searches each with the initial step's swarm.
-        self.wide_limbs = true;
-        let fit = self.refine(ev, template, evaluations, TrackStatus::Initialised, true);
-        self.wide_limbs = false;
-        let mut fit = fit?;
+        let mut fit = self.refine(
+            ev,
+            template,
+            evaluations,
+            TrackStatus::Initialised,
+            Reach::WideLimbs,
+        )?;
         if fit.cost < STANDING_START_RATIO * tpose.cost {
             fit.evaluations += tpose.evaluations;
             return Ok(fit);
@@ -831,7 +850,7 @@ impl Tracker {
         };
         let (best, evals, _) = self.run(ev, &template, &free, lo_hi, None, Stage::Init)?;
         self.prev2 = None;
-        self.refine(ev, best, evals, TrackStatus::Reacquired, true)
+        self.refine(ev, best, evals, TrackStatus::Reacquired, Reach::Wide)
     }
 
     /// The heading and half-width (radians) a fresh search covers: around
@@ -852,7 +871,7 @@ impl Tracker {
                 centre[i] += self.params.velocity_damping * (prev[i] - p2[i]);
             }
         }
-        let mut fit = self.refine(ev, centre, 0, TrackStatus::Tracked, false)?;
+        let mut fit = self.refine(ev, centre, 0, TrackStatus::Tracked, Reach::Near)?;
         self.since_recovery = self.since_recovery.saturating_add(1);
         let typical = self.typical_cost.unwrap_or(fit.cost);
         let poor =
@@ -941,8 +960,9 @@ impl Tracker {
         mut centre: [f32; FULL],
         evaluations: usize,
         status: TrackStatus,
-        wide: bool,
+        reach: Reach,
     ) -> Result<Fit, Error> {
+        let wide = reach != Reach::Near;
         for i in 0..N_ANGLES {
             centre[i] = centre[i].clamp(self.angle_lo[i], self.angle_hi[i]);
         }
@@ -968,7 +988,7 @@ impl Tracker {
             // Stage 2: each limb.
             for (li, limb) in LIMBS.iter().enumerate() {
                 let free: Vec<Vec<usize>> = limb.iter().map(|&i| vec![i]).collect();
-                let which = if self.wide_limbs && pass == 0 {
+                let which = if reach == Reach::WideLimbs && pass == 0 {
                     Stage::WideLimb(li)
                 } else {
                     Stage::Limb(li)
