@@ -114,6 +114,7 @@ pub struct Pipeline {
     tracker: Tracker,
     rng: Pcg64Mcg,
     last_fg: Option<Foreground>,
+    last_ev: Option<Evidence>,
     cloud: Vec<[f32; 3]>,
 }
 
@@ -148,6 +149,7 @@ impl Pipeline {
             tracker,
             rng,
             last_fg: None,
+            last_ev: None,
             cloud: Vec::new(),
         })
     }
@@ -195,6 +197,13 @@ impl Pipeline {
     #[must_use]
     pub fn last_foreground(&self) -> Option<&Foreground> {
         self.last_fg.as_ref()
+    }
+
+    /// The evidence (GNG nodes, weights, silhouette) the last frame was
+    /// fitted to: score other poses against it with [`Tracker::score`].
+    #[must_use]
+    pub fn last_evidence(&self) -> Option<&Evidence> {
+        self.last_ev.as_ref()
     }
 
     /// Processes one depth frame.
@@ -276,6 +285,7 @@ impl Pipeline {
         let hint = self.height_hint(points);
         let fit = self.tracker.step(&ev, hint)?;
         let confidence = self.confidence(&fit, &ev);
+        self.last_ev = Some(ev);
         let t2 = Instant::now();
         let skeleton = (fit.status != TrackStatus::NoPerson).then(|| {
             let mut joints = [Vec3::ZERO; 16];

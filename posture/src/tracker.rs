@@ -650,6 +650,71 @@ impl Tracker {
         self.predict(ev, centroid)
     }
 
+    /// The angles and root of the last fitted pose, if any.
+    #[must_use]
+    pub fn last_pose(&self) -> Option<([f32; N_ANGLES], [f32; N_ROOT])> {
+        let full = self.prev?;
+        let (q, root, _) = split(&full, &self.base_lengths);
+        Some((q, root))
+    }
+
+    /// The fitness of a pose (angles and root, with the tracker's current
+    /// lengths, an average adult's before the first frame) against `ev`:
+    /// the cost the tracker minimises, lower is better.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] for a NaN or infinite angle or root entry.
+    pub fn score(
+        &self,
+        ev: &Evidence,
+        angles: &[f32; N_ANGLES],
+        root: &[f32; N_ROOT],
+    ) -> Result<f32, Error> {
+        let full = self.pose_vector(angles, root)?;
+        Ok(self.fitness_of(ev, &full))
+    }
+
+    /// The prediction step's staged local search (trunk, then each limb,
+    /// [`TrackerParams::refine_passes`] times) started from the given pose
+    /// rather than from the prediction, with the tracker's current lengths.
+    /// The tracker's memory of past frames is left as it was; only its
+    /// random stream advances (search a clone to keep the tracking of a
+    /// sequence unchanged). Useful to ask where the fitness's nearest
+    /// optimum to some pose lies, e.g. one fitted to ground truth.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] for a NaN or infinite angle or root entry, and
+    /// the search's errors.
+    pub fn search_from(
+        &mut self,
+        ev: &Evidence,
+        angles: &[f32; N_ANGLES],
+        root: &[f32; N_ROOT],
+    ) -> Result<Fit, Error> {
+        let full = self.pose_vector(angles, root)?;
+        let saved = self.saved_state();
+        let fit = self.refine(ev, full, 0, TrackStatus::Tracked, Reach::Near);
+        self.restore_state(saved);
+        fit
+    }
+
+    /// The full parameter vector of a pose with the current lengths.
+    fn pose_vector(
+        &self,
+        angles: &[f32; N_ANGLES],
+        root: &[f32; N_ROOT],
+    ) -> Result<[f32; FULL], Error> {
+        if !angles.iter().chain(root).all(|v| v.is_finite()) {
+            return Err(Error::NonFinite {
+                what: "pose (angles or root)".into(),
+            });
+        }
+        let mut full = self.standing_template(Vec3::ZERO);
+        full[..N_ANGLES].copy_from_slice(angles);
+        full[ROOT..SCALES].copy_from_slice(root);
+        Ok(full)
+    }
+
     fn no_person(&self) -> Fit {
         let full = self
             .prev

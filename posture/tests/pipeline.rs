@@ -408,3 +408,43 @@ fn a_t_pose_kept_after_the_standing_check_is_the_same_fit() {
     assert_eq!(checked_lengths, plain_lengths);
     assert!(checked.evaluations > plain.evaluations);
 }
+
+#[test]
+fn a_search_from_a_given_pose_scores_it_and_leaves_the_tracking_alone() {
+    let scene = scene(4, 2);
+    let mut p = pipeline(&scene, 3);
+    let mut last = None;
+    for i in 0..scene.frame_count() {
+        last = Some(p.process(&scene.render(i).unwrap().depth).unwrap());
+    }
+    let last = last.unwrap();
+    assert_eq!(last.status, TrackStatus::Tracked);
+    let ev = p
+        .last_evidence()
+        .expect("evidence of the last frame")
+        .clone();
+    let (q, root) = p.tracker().last_pose().expect("a fitted pose");
+    let mut t = p.tracker().clone();
+    let fitted = t.score(&ev, &q, &root).unwrap();
+    // the last frame's pose scores as the tracker reported it
+    assert_eq!(fitted, last.fitness);
+    // a pose moved 15 cm sideways scores worse, and the search from it
+    // comes back to a cost no worse than where it started
+    let mut moved = root;
+    moved[0] += 0.15;
+    let off = t.score(&ev, &q, &moved).unwrap();
+    assert!(off > fitted, "moved {off} against fitted {fitted}");
+    let before = t.last_pose();
+    let found = t.search_from(&ev, &q, &moved).unwrap();
+    assert!(
+        found.cost < off,
+        "search {} against start {off}",
+        found.cost
+    );
+    assert_eq!(t.last_pose(), before, "the tracker's memory changed");
+    // a NaN pose is an error, not a panic
+    let mut bad = q;
+    bad[3] = f32::NAN;
+    assert!(t.score(&ev, &bad, &root).is_err());
+    assert!(t.search_from(&ev, &bad, &root).is_err());
+}
