@@ -5,6 +5,7 @@
 # SEEDS="1 2 3" runs each clip once per tracker seed (default: the tool's
 # default seed only) and ends with the mean over all runs: the tracker is
 # stochastic and one run per clip varies by several centimetres.
+# EVAL_OPTS="--starts 2" passes further options to `posture evaluate`.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 # shellcheck source=render_setup.sh
@@ -25,7 +26,8 @@ for s in "${sets[@]}"; do
   for seed in ${SEEDS:-default}; do
     seed_opt=()
     [ "$seed" = default ] || seed_opt=(--seed "$seed")
-    line="$("$bin" evaluate "$out/$name" --skip 30 --quiet "${seed_opt[@]}")"
+    # shellcheck disable=SC2086
+    line="$("$bin" evaluate "$out/$name" --skip 30 --quiet "${seed_opt[@]}" ${EVAL_OPTS:-})"
     printf '%s seed=%s %s\n' "$name" "$seed" "$line" | tee -a "$results"
   done
 done

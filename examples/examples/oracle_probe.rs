@@ -98,6 +98,9 @@ struct Sums {
     cost: [f64; 3],
     err: [f64; 3],
     near_cheaper: usize,
+    /// Per pose coordinate, the summed absolute difference between the
+    /// tracked pose and the near-truth optimum (radians, metres).
+    gap: [f64; N_ANGLES + N_ROOT],
 }
 
 fn run() -> Result<(), String> {
@@ -156,6 +159,11 @@ fn run() -> Result<(), String> {
         ];
         sums.n += 1;
         sums.near_cheaper += usize::from(near.cost < out.fitness);
+        let tracked_vec = tracked.0.iter().chain(tracked.1.iter());
+        let near_vec = near.angles.iter().chain(near.root.iter());
+        for (g, (a, b)) in sums.gap.iter_mut().zip(tracked_vec.zip(near_vec)) {
+            *g += f64::from((a - b).abs());
+        }
         for k in 0..3 {
             sums.cost[k] += f64::from(costs[k]);
             sums.err[k] += f64::from(errs[k]);
@@ -184,6 +192,27 @@ fn run() -> Result<(), String> {
         m(sums.cost[2]),
         m(sums.err[2]) * 100.0,
         sums.near_cheaper as f64 / n
+    );
+    // Where the tracked pose and the near-truth optimum differ: the mean
+    // absolute gap per angle (degrees, q1..q20) and per root coordinate
+    // (cm for the translation, degrees for the rotation).
+    let gaps: Vec<String> = sums
+        .gap
+        .iter()
+        .enumerate()
+        .map(|(k, g)| {
+            let scale = if (N_ANGLES..N_ANGLES + 3).contains(&k) {
+                100.0
+            } else {
+                180.0 / std::f64::consts::PI
+            };
+            format!("{:.1}", m(*g) * scale)
+        })
+        .collect();
+    println!(
+        "gap tracked-near_truth: angles {} | root {}",
+        gaps[..N_ANGLES].join(" "),
+        gaps[N_ANGLES..].join(" ")
     );
     Ok(())
 }

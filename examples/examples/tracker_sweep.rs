@@ -31,6 +31,10 @@ const NAMES: &[(&str, &str)] = &[
     ("limb_particles", "prediction step: particles per limb"),
     ("limb_iterations", "prediction step: iterations per limb"),
     ("refine_passes", "passes of trunk-then-limbs per frame"),
+    (
+        "prediction_starts",
+        "1: from the velocity prediction; 2: also from the previous pose",
+    ),
     ("angle_spread_deg", "search spread of each angle"),
     ("rotation_spread_deg", "search spread of the root rotations"),
     (
@@ -90,6 +94,7 @@ fn set(p: &mut PipelineParams, name: &str, value: &str) -> Result<(), String> {
         "limb_particles" => t.limb_particles = u()?,
         "limb_iterations" => t.limb_iterations = u()?,
         "refine_passes" => t.refine_passes = u()?,
+        "prediction_starts" => t.prediction_starts = u()?,
         "angle_spread_deg" => t.angle_spread_deg = f()?,
         "rotation_spread_deg" => t.rotation_spread_deg = f()?,
         "translation_spread" => t.translation_spread = f()?,

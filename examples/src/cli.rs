@@ -122,6 +122,13 @@ pub fn run_params(args: &Args) -> Result<RunParams, CliError> {
     p.seed = seed.wrapping_add(1);
     p.tracker.particles = args.parsed("particles", p.tracker.particles)?;
     p.tracker.iterations = args.parsed("iterations", p.tracker.iterations)?;
+    p.tracker.prediction_starts = args.parsed("starts", p.tracker.prediction_starts)?;
+    if !(1..=2).contains(&p.tracker.prediction_starts) {
+        return Err(CliError::Usage(format!(
+            "--starts must be 1 (the velocity prediction) or 2 (also the previous pose), got {}",
+            p.tracker.prediction_starts
+        )));
+    }
     Ok(r)
 }
 
@@ -185,7 +192,7 @@ fn fall_onsets(tracked: &TrackedSequence) -> Vec<usize> {
 
 /// `posture track`.
 pub fn track(args: &Args) -> Result<(), CliError> {
-    args.only(&["out", "seed", "particles", "iterations", "quiet"])?;
+    args.only(&["out", "seed", "particles", "iterations", "starts", "quiet"])?;
     let dir = args.single_positional("sequence folder")?;
     let out = args
         .value("out")
@@ -282,7 +289,15 @@ pub fn condition_json(seq: &Sequence, tracked: &TrackedSequence) -> Option<serde
 
 /// `posture evaluate`.
 pub fn evaluate(args: &Args) -> Result<(), CliError> {
-    args.only(&["out", "seed", "skip", "particles", "iterations", "quiet"])?;
+    args.only(&[
+        "out",
+        "seed",
+        "skip",
+        "particles",
+        "iterations",
+        "starts",
+        "quiet",
+    ])?;
     let dir = args.single_positional("sequence folder")?;
     let params = run_params(args)?;
     let skip: usize = args.parsed("skip", 0)?;
@@ -350,4 +365,26 @@ pub fn render(args: &Args) -> Result<(), CliError> {
 pub fn demo(args: &Args, out: &Path) -> Result<(), CliError> {
     args.only(&["out", "seed"])?;
     crate::demo::run(out, args.parsed("seed", 0x5eed)?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn args(list: &[&str]) -> Args {
+        let raw: Vec<String> = list.iter().map(|s| (*s).to_owned()).collect();
+        Args::parse(&raw).unwrap()
+    }
+
+    #[test]
+    fn starts_sets_the_tracker_and_rejects_other_counts() {
+        let r = run_params(&args(&["seq", "--starts", "2"])).unwrap();
+        assert_eq!(r.pipeline.tracker.prediction_starts, 2);
+        let r = run_params(&args(&["seq"])).unwrap();
+        assert_eq!(r.pipeline.tracker.prediction_starts, 1);
+        for bad in ["0", "3", "two"] {
+            let e = run_params(&args(&["seq", "--starts", bad])).unwrap_err();
+            assert!(e.to_string().contains("starts"), "--starts {bad}: {e}");
+        }
+    }
 }

@@ -192,6 +192,14 @@ pub struct TrackerParams {
     /// limb against the trunk, the trunk's heading) it keeps the pose from
     /// wandering. 0 disables it.
     pub motion_prior: f32,
+    /// Starting points of the prediction step's search: 1 searches from the
+    /// constant-velocity prediction only (`velocity_damping`); 2 also
+    /// searches from the previous pose (constant position) and keeps the
+    /// fit that costs less. Two motion models cover both a limb that keeps
+    /// swinging and one that turns back (the middle of a stride, a hand at
+    /// the top of a wave), where a single local search stays in the basin
+    /// its prediction fell into. 2 doubles the evaluations of a frame.
+    pub prediction_starts: usize,
     /// Passes of the staged search per frame (trunk, then each limb); a
     /// second pass, with half the spreads, refits the trunk with the limbs
     /// where they now are.
@@ -240,6 +248,7 @@ impl Default for TrackerParams {
             heading_window_deg: 60.0,
             heading_memory: 30,
             refine_passes: 2,
+            prediction_starts: 1,
             motion_prior: 0.01,
             min_nodes: 20,
             walk_flip_distance: 0.6,
@@ -271,6 +280,12 @@ impl TrackerParams {
         positive("limb_particles", self.limb_particles)?;
         positive("limb_iterations", self.limb_iterations)?;
         positive("refine_passes", self.refine_passes)?;
+        if !(1..=2).contains(&self.prediction_starts) {
+            return Err(Error::InvalidParameter {
+                name: "prediction_starts",
+                reason: format!("must be 1 or 2, got {}", self.prediction_starts),
+            });
+        }
         positive("walk_window", self.walk_window)?;
         for (name, v) in [
             ("angle_spread_deg", self.angle_spread_deg),
@@ -936,7 +951,22 @@ impl Tracker {
                 centre[i] += self.params.velocity_damping * (prev[i] - p2[i]);
             }
         }
+        let before = self.saved_state();
         let mut fit = self.refine(ev, centre, 0, TrackStatus::Tracked, Reach::Near)?;
+        if self.params.prediction_starts > 1 && centre != prev {
+            // The constant-position start, searched from the same state;
+            // the cheaper of the two fits stands.
+            let first = self.saved_state();
+            self.restore_state(before);
+            let second = self.refine(ev, prev, 0, TrackStatus::Tracked, Reach::Near)?;
+            let evaluations = fit.evaluations + second.evaluations;
+            if second.cost < fit.cost {
+                fit = second;
+            } else {
+                self.restore_state(first);
+            }
+            fit.evaluations = evaluations;
+        }
         self.since_recovery = self.since_recovery.saturating_add(1);
         let typical = self.typical_cost.unwrap_or(fit.cost);
         let poor =

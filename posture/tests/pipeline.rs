@@ -168,6 +168,14 @@ fn invalid_tracker_settings_are_rejected() {
             motion_prior: f32::INFINITY,
             ..TrackerParams::default()
         },
+        TrackerParams {
+            prediction_starts: 0,
+            ..TrackerParams::default()
+        },
+        TrackerParams {
+            prediction_starts: 3,
+            ..TrackerParams::default()
+        },
     ];
     for p in bad {
         assert!(
@@ -207,6 +215,44 @@ fn follows_the_walk_after_the_t_pose() {
         mean < 0.12,
         "mean joint error {mean} m over seeds {means:?}"
     );
+}
+
+#[test]
+fn two_starts_search_twice_and_follow_the_walk() {
+    // The walk scored after its blend, tracked with two starting points a
+    // frame for three seeds: the second start runs (twice the evaluations
+    // of a steady frame with one start) and the fit stays on the walker.
+    let scene = scene(50, 2);
+    let run = |starts: usize, seed: u64| {
+        let mut params = PipelineParams::default();
+        params.tracker.seed = seed;
+        params.tracker.prediction_starts = starts;
+        let mut p = pipeline_with(&scene, params);
+        let (mut errors, mut evals) = (Vec::new(), Vec::new());
+        for i in 0..scene.frame_count() {
+            let f = scene.render(i).unwrap();
+            let out = p.process(&f.depth).unwrap();
+            if i >= 30 {
+                errors.push(frame_error(&out, &f.joints));
+                if out.status == TrackStatus::Tracked {
+                    evals.push(out.evaluations);
+                }
+            }
+        }
+        evals.sort_unstable();
+        let mean = errors.iter().sum::<f32>() / errors.len() as f32;
+        (mean, evals[evals.len() / 2])
+    };
+    let (_, one_evals) = run(1, 21);
+    let runs: Vec<(f32, usize)> = (21..24).map(|seed| run(2, seed)).collect();
+    eprintln!("one start: {one_evals} evaluations a frame; two starts: {runs:?}");
+    for &(_, evals) in &runs {
+        assert_eq!(evals, 2 * one_evals, "median evaluations per frame");
+    }
+    let mean = runs.iter().map(|r| r.0).sum::<f32>() / runs.len() as f32;
+    // measured 4-8 cm a seed on this stretch (5.4 cm over seeds 21-30,
+    // 6.6 cm with one start); a fit that lost the walker is 12 cm and more
+    assert!(mean < 0.09, "mean joint error with two starts {mean} m");
 }
 
 #[test]

@@ -13,7 +13,8 @@
 //! synthetic motions, so that `posture evaluate` can be run on them),
 //! `--only TEXT` (the sequences whose name contains it), `--confirm-s S`
 //! ([`posture::FallParams::confirm_time_s`]) and `--seed N` (the tracker's
-//! and the GNG's seeds, as the `posture` tool's `--seed`). It prints the
+//! and the GNG's seeds, as the `posture` tool's `--seed`) and `--starts N`
+//! ([`posture::TrackerParams::prediction_starts`]). It prints the
 //! table as Markdown on stdout, timings on stderr.
 //!
 //! The set (see [`cases`]):
@@ -207,6 +208,9 @@ fn main() -> Result<(), Box<dyn Error>> {
         let seed: u64 = seed.parse()?;
         params.pipeline.tracker.seed = seed;
         params.pipeline.seed = seed.wrapping_add(1);
+    }
+    if let Some(starts) = opt("--starts") {
+        params.pipeline.tracker.prediction_starts = starts.parse()?;
     }
     let root = keep.clone().unwrap_or_else(|| {
         std::env::temp_dir().join(format!("posture-fall-eval-{}", std::process::id()))

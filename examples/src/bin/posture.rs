@@ -1,8 +1,8 @@
 //! The `posture` command-line tool.
 //!
 //! ```text
-//! posture track <sequence-dir> --out <dir> [--seed N] [--particles N] [--iterations N]
-//! posture evaluate <sequence-dir> [--out <dir>] [--seed N] [--skip N] [--particles N] [--iterations N]
+//! posture track <sequence-dir> --out <dir> [--seed N] [--particles N] [--iterations N] [--starts 1|2]
+//! posture evaluate <sequence-dir> [--out <dir>] [--seed N] [--skip N] [--particles N] [--iterations N] [--starts 1|2]
 //! posture render <file.bvh> --out <sequence-dir> [render options]
 //! posture convert <frames-dir> --out <sequence-dir> --fx F [--fy F] [--cx C] [--cy C] [--depth-scale S]
 //! posture demo [--out <dir>]
@@ -15,8 +15,8 @@ use posture_examples::cli::{self, Args, CliError};
 
 fn usage() -> &'static str {
     "usage:
-  posture track <sequence-dir> --out <dir> [--seed N] [--particles N] [--iterations N]
-  posture evaluate <sequence-dir> [--out <dir>] [--seed N] [--skip N] [--particles N] [--iterations N]
+  posture track <sequence-dir> --out <dir> [--seed N] [--particles N] [--iterations N] [--starts 1|2]
+  posture evaluate <sequence-dir> [--out <dir>] [--seed N] [--skip N] [--particles N] [--iterations N] [--starts 1|2]
   posture render <file.bvh> --out <sequence-dir> [--width W] [--height H] [--focal F]
         [--distance M] [--camera-height M] [--yaw DEG] [--pitch DEG] [--body-scale S]
         [--girth-scale S] [--noise kinect|none] [--seed N] [--step N] [--start N] [--frames N]
