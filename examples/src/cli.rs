@@ -125,7 +125,7 @@ pub fn run_params(args: &Args) -> Result<RunParams, CliError> {
     p.tracker.prediction_starts = args.parsed("starts", p.tracker.prediction_starts)?;
     if !(1..=2).contains(&p.tracker.prediction_starts) {
         return Err(CliError::Usage(format!(
-            "--starts must be 1 (the velocity prediction) or 2 (also the previous pose), got {}",
+            "--starts must be 1 (the velocity prediction) or 2 (also the previous pose; the default), got {}",
             p.tracker.prediction_starts
         )));
     }
@@ -378,10 +378,10 @@ mod tests {
 
     #[test]
     fn starts_sets_the_tracker_and_rejects_other_counts() {
-        let r = run_params(&args(&["seq", "--starts", "2"])).unwrap();
-        assert_eq!(r.pipeline.tracker.prediction_starts, 2);
-        let r = run_params(&args(&["seq"])).unwrap();
+        let r = run_params(&args(&["seq", "--starts", "1"])).unwrap();
         assert_eq!(r.pipeline.tracker.prediction_starts, 1);
+        let r = run_params(&args(&["seq"])).unwrap();
+        assert_eq!(r.pipeline.tracker.prediction_starts, 2);
         for bad in ["0", "3", "two"] {
             let e = run_params(&args(&["seq", "--starts", bad])).unwrap_err();
             assert!(e.to_string().contains("starts"), "--starts {bad}: {e}");

@@ -193,12 +193,15 @@ pub struct TrackerParams {
     /// wandering. 0 disables it.
     pub motion_prior: f32,
     /// Starting points of the prediction step's search: 1 searches from the
-    /// constant-velocity prediction only (`velocity_damping`); 2 also
-    /// searches from the previous pose (constant position) and keeps the
-    /// fit that costs less. Two motion models cover both a limb that keeps
-    /// swinging and one that turns back (the middle of a stride, a hand at
-    /// the top of a wave), where a single local search stays in the basin
-    /// its prediction fell into. 2 doubles the evaluations of a frame.
+    /// constant-velocity prediction only (`velocity_damping`); 2 (the
+    /// default) also searches, from the same state, from the previous pose
+    /// (constant position) and keeps the fit that costs less. Two motion
+    /// models cover both a body that keeps moving and one that turns back
+    /// (the middle of a stride, the bottom of a bend), where a single local
+    /// search stays in the basin its prediction fell into: the fitness has
+    /// deeper optima near the truth than one search finds (see
+    /// `benches/BENCHMARKS.md`, sessions 6-7). Each start costs a frame's
+    /// search; the default swarms are sized for two.
     pub prediction_starts: usize,
     /// Passes of the staged search per frame (trunk, then each limb); a
     /// second pass, with half the spreads, refits the trunk with the limbs
@@ -232,10 +235,10 @@ impl Default for TrackerParams {
             fitness: FitnessParams::default(),
             init_particles: 48,
             init_iterations: 80,
-            particles: 16,
+            particles: 12,
             iterations: 12,
-            limb_particles: 10,
-            limb_iterations: 10,
+            limb_particles: 8,
+            limb_iterations: 8,
             angle_spread_deg: 12.0,
             translation_spread: 0.06,
             rotation_spread_deg: 8.0,
@@ -248,7 +251,7 @@ impl Default for TrackerParams {
             heading_window_deg: 60.0,
             heading_memory: 30,
             refine_passes: 2,
-            prediction_starts: 1,
+            prediction_starts: 2,
             motion_prior: 0.01,
             min_nodes: 20,
             walk_flip_distance: 0.6,

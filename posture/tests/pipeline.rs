@@ -250,8 +250,9 @@ fn two_starts_search_twice_and_follow_the_walk() {
         assert_eq!(evals, 2 * one_evals, "median evaluations per frame");
     }
     let mean = runs.iter().map(|r| r.0).sum::<f32>() / runs.len() as f32;
-    // measured 4-8 cm a seed on this stretch (5.4 cm over seeds 21-30,
-    // 6.6 cm with one start); a fit that lost the walker is 12 cm and more
+    // measured 4.3-4.5 cm for these seeds with the default swarms (with
+    // session 6's larger ones, 5.4 cm over seeds 21-30 against 6.6 cm with
+    // one start); a fit that lost the walker is 12 cm and more
     assert!(mean < 0.09, "mean joint error with two starts {mean} m");
 }
 
