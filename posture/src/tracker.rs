@@ -195,9 +195,10 @@ pub struct TrackerParams {
     /// Starting points of the prediction step's search: 1 searches from the
     /// constant-velocity prediction only (`velocity_damping`); 2 (the
     /// default) also searches, from the same state, from the previous pose
-    /// (constant position) and keeps the fit that costs less. Two motion
-    /// models cover both a body that keeps moving and one that turns back
-    /// (the middle of a stride, the bottom of a bend), where a single local
+    /// (constant position) and keeps the fit that costs less: two motion
+    /// models, as in multiple-model trackers (Blom & Bar-Shalom 1988), for
+    /// a body that keeps moving and one that stops or turns back, where a
+    /// single local
     /// search stays in the basin its prediction fell into: the fitness has
     /// deeper optima near the truth than one search finds (see
     /// `benches/BENCHMARKS.md`, sessions 6-7). Each start costs a frame's
