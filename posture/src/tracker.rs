@@ -198,9 +198,8 @@ pub struct TrackerParams {
     /// (constant position) and keeps the fit that costs less: two motion
     /// models, as in multiple-model trackers (Blom & Bar-Shalom 1988), for
     /// a body that keeps moving and one that stops or turns back, where a
-    /// single local
-    /// search stays in the basin its prediction fell into: the fitness has
-    /// deeper optima near the truth than one search finds (see
+    /// single local search stays in the basin its prediction fell into: the
+    /// fitness has deeper optima near the truth than one search finds (see
     /// `benches/BENCHMARKS.md`, sessions 6-7). Each start costs a frame's
     /// search; the default swarms are sized for two.
     pub prediction_starts: usize,
