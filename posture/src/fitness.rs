@@ -187,13 +187,24 @@ impl FitnessParams {
 pub struct Silhouette {
     width: usize,
     height: usize,
-    /// Down-sampling factor from the full image.
-    step: usize,
-    intrinsics: Option<Intrinsics>,
-    /// Distance to the nearest mask cell, in cells (0 inside).
-    dist: Vec<f32>,
-    /// Nearest observed depth of the person in the cell (metres, 0 = none).
-    depth: Vec<f32>,
+    /// The projection onto the cells, `None` when there is no silhouette.
+    projection: Option<CellProjection>,
+    /// Per cell: the distance to the nearest mask cell, in cells (0
+    /// inside), and the nearest observed depth of the person in it (metres,
+    /// 0 = none). Kept side by side: the coverage term reads both of one
+    /// cell, and one cache line then serves both.
+    cells: Vec<[f32; 2]>,
+}
+
+/// The pinhole projection scaled to silhouette cells.
+#[derive(Debug, Clone, Copy)]
+struct CellProjection {
+    fx: f32,
+    fy: f32,
+    cx: f32,
+    cy: f32,
+    /// Metres per cell at unit depth (`step / fx`).
+    cell_size: f32,
 }
 
 impl Silhouette {
@@ -226,13 +237,18 @@ impl Silhouette {
             }
         }
         let dist = chamfer_distance(&depth, width, height);
+        let s = step as f64;
         Ok(Silhouette {
             width,
             height,
-            step,
-            intrinsics: Some(*intrinsics),
-            dist,
-            depth,
+            projection: Some(CellProjection {
+                fx: (intrinsics.fx / s) as f32,
+                fy: (intrinsics.fy / s) as f32,
+                cx: (intrinsics.cx / s) as f32,
+                cy: (intrinsics.cy / s) as f32,
+                cell_size: (s / intrinsics.fx) as f32,
+            }),
+            cells: dist.into_iter().zip(depth).map(|(a, b)| [a, b]).collect(),
         })
     }
 
@@ -241,15 +257,16 @@ impl Silhouette {
     /// front of the observed surface. 0 when there is no silhouette.
     #[inline]
     fn penalty(&self, p: Vec3, rho: f32) -> f32 {
-        let Some(k) = self.intrinsics.as_ref() else {
+        let Some(k) = self.projection.as_ref() else {
             return 0.0;
         };
         if p.z <= 0.05 {
             return 1.0;
         }
-        let u = (k.fx as f32 * p.x / p.z + k.cx as f32) / self.step as f32;
-        let v = (k.fy as f32 * p.y / p.z + k.cy as f32) / self.step as f32;
-        let metres_per_cell = p.z * self.step as f32 / k.fx as f32;
+        let inv_z = 1.0 / p.z;
+        let u = k.fx * p.x * inv_z + k.cx;
+        let v = k.fy * p.y * inv_z + k.cy;
+        let metres_per_cell = p.z * k.cell_size;
         if !(u >= 0.0 && v >= 0.0 && (u as usize) < self.width && (v as usize) < self.height) {
             // Outside the image. Where the person reaches that border the
             // sample is unobserved, not wrong: the body goes on out of the
@@ -259,19 +276,18 @@ impl Silhouette {
             let dv = (-v).max(v - self.height as f32).max(0.0);
             let cu = (u.max(0.0) as usize).min(self.width - 1);
             let cv = (v.max(0.0) as usize).min(self.height - 1);
-            let border = self.dist[cv * self.width + cu];
+            let border = self.cells[cv * self.width + cu][0];
             if border == 0.0 {
                 return 0.0;
             }
             return (border + du + dv) * metres_per_cell;
         }
-        let idx = v as usize * self.width + u as usize;
-        let d = self.dist[idx];
+        let [d, depth] = self.cells[v as usize * self.width + u as usize];
         if d > 0.0 {
             return d * metres_per_cell;
         }
         // Inside: the bone lies rho behind the skin; in front of that is free space.
-        let gap = self.depth[idx] + rho - p.z;
+        let gap = depth + rho - p.z;
         gap.max(0.0) * 0.5
     }
 }
