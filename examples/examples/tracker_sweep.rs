@@ -95,6 +95,9 @@ fn set(p: &mut PipelineParams, name: &str, value: &str) -> Result<(), String> {
         "limb_iterations" => t.limb_iterations = u()?,
         "refine_passes" => t.refine_passes = u()?,
         "prediction_starts" => t.prediction_starts = u()?,
+        "polish_rounds" => t.polish_rounds = u()?,
+        "polish_step_deg" => t.polish_step_deg = f()?,
+        "leg_swap" => t.leg_swap = value == "1" || value == "true",
         "angle_spread_deg" => t.angle_spread_deg = f()?,
         "rotation_spread_deg" => t.rotation_spread_deg = f()?,
         "translation_spread" => t.translation_spread = f()?,
@@ -112,6 +115,7 @@ fn set(p: &mut PipelineParams, name: &str, value: &str) -> Result<(), String> {
         "coverage_weight" => t.fitness.coverage_weight = f()?,
         "collision_weight" => t.fitness.collision_weight = f()?,
         "stance_weight" => t.fitness.stance_weight = f()?,
+        "samples_per_link" => t.fitness.samples_per_link = u()?,
         "form" => {
             t.fitness.form = match value {
                 "literal" => FitnessForm::Literal,

@@ -51,4 +51,4 @@ pub use synth::{
     RenderConfig, RenderSummary, RenderedFrame, SyntheticScene, DETACHED_FIRST_FRAME_JUMP,
     EXAMPLE_BVH, HEAD_CENTRE_ABOVE_HEAD_BONE,
 };
-pub use tracker::{TrackStatus, Tracker, TrackerParams};
+pub use tracker::{Fit, TrackStatus, Tracker, TrackerParams};

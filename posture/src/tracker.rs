@@ -14,8 +14,10 @@
 //! (damped constant velocity); each frame is searched in stages (root, trunk
 //! and head, then each limb) and the stages run twice; a weak Gaussian prior
 //! on the change from the prediction keeps poses the fitness cannot tell
-//! apart from wandering; the link lengths are searched as scale factors of
-//! an average adult of the observed height (joint-centre widths for the
+//! apart from wandering; each frame the legs are also refitted swapped
+//! left for right, and the kept fit is polished by a compass search; the
+//! link lengths are searched as scale factors of an average adult of the
+//! observed height (joint-centre widths for the
 //! shoulders and hips, so they stay anthropometric); a fit whose cost is high
 //! (absolutely, or against the running mean) also gets a fresh search from a
 //! standing pose, within a heading window around the last trusted heading; a
@@ -71,6 +73,10 @@ enum Stage {
     /// One limb searched with the initial step's swarm ([`Reach::WideLimbs`]).
     WideLimb(usize),
 }
+
+/// Step of the root position in the polishing search per radian of angle
+/// step ([`TrackerParams::polish_step_deg`]): 3 degrees go with 1.6 cm.
+const POLISH_METRES_PER_RAD: f32 = 0.3;
 
 /// Walking counts as backwards when its direction is within about 45
 /// degrees of the body's back (cosine).
@@ -203,6 +209,23 @@ pub struct TrackerParams {
     /// `benches/BENCHMARKS.md`, sessions 6-7). Each start costs a frame's
     /// search; the default swarms are sized for two.
     pub prediction_starts: usize,
+    /// Each frame, also refit both legs starting from the kept fit with the
+    /// left and right legs' angles exchanged, and keep that when it costs
+    /// less. Where the legs pass each other in a stride (a walk seen from
+    /// the side), a local search can follow the wrong leg; the swapped
+    /// fit, once the legs part, then sits in another basin that the search
+    /// does not leave for ten frames or more, with both feet 40-80 cm off.
+    /// About 130 evaluations of a limb's share of the cost a frame
+    /// (`benches/BENCHMARKS.md`, session 9).
+    pub leg_swap: bool,
+    /// Rounds of the compass search that polishes each frame's fit: each
+    /// angle and root coordinate in turn moves a step up, else down, while
+    /// that lowers the cost, the steps halving each round (see
+    /// `benches/BENCHMARKS.md`, session 9). 0 disables it.
+    pub polish_rounds: usize,
+    /// First step of that search (degrees for the angles; the root
+    /// position moves 0.3 m per radian, 1.6 cm for 3 degrees).
+    pub polish_step_deg: f32,
     /// Passes of the staged search per frame (trunk, then each limb); a
     /// second pass, with half the spreads, refits the trunk with the limbs
     /// where they now are.
@@ -252,6 +275,9 @@ impl Default for TrackerParams {
             heading_memory: 30,
             refine_passes: 2,
             prediction_starts: 2,
+            leg_swap: true,
+            polish_rounds: 3,
+            polish_step_deg: 3.0,
             motion_prior: 0.01,
             min_nodes: 20,
             walk_flip_distance: 0.6,
@@ -291,6 +317,7 @@ impl TrackerParams {
         }
         positive("walk_window", self.walk_window)?;
         for (name, v) in [
+            ("polish_step_deg", self.polish_step_deg),
             ("angle_spread_deg", self.angle_spread_deg),
             ("translation_spread", self.translation_spread),
             ("rotation_spread_deg", self.rotation_spread_deg),
@@ -676,6 +703,29 @@ impl Tracker {
         Some((q, root))
     }
 
+    /// Makes a pose the last fitted one: the next frame's search is
+    /// predicted from it (constant position), as after a tracked frame.
+    /// The lengths stay the tracker's current ones; before the first frame
+    /// (no initial step yet) they become an average adult's of the
+    /// tracker's height, and the initial step is skipped. Useful to start
+    /// tracking from a pose known otherwise, or to test the search.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] for a NaN or infinite angle or root entry.
+    pub fn set_pose(
+        &mut self,
+        angles: &[f32; N_ANGLES],
+        root: &[f32; N_ROOT],
+    ) -> Result<(), Error> {
+        let full = self.pose_vector(angles, root)?;
+        self.scales.get_or_insert([1.0; N_LENGTHS]);
+        self.prev = Some(full);
+        self.prev2 = None;
+        self.lost = false;
+        self.walk.clear();
+        Ok(())
+    }
+
     /// The fitness of a pose (angles and root, with the tracker's current
     /// lengths, an average adult's before the first frame) against `ev`:
     /// the cost the tracker minimises, lower is better.
@@ -970,6 +1020,10 @@ impl Tracker {
             }
             fit.evaluations = evaluations;
         }
+        if self.params.leg_swap {
+            fit = self.try_leg_swap(ev, fit)?;
+        }
+        fit = self.polish(ev, fit)?;
         self.since_recovery = self.since_recovery.saturating_add(1);
         let typical = self.typical_cost.unwrap_or(fit.cost);
         let poor =
@@ -993,6 +1047,156 @@ impl Tracker {
         (self.prev, self.prev2, self.lost) = saved;
         fit.evaluations += again.evaluations;
         Ok(fit)
+    }
+
+    /// Polishes the kept fit by a compass search (coordinate pattern
+    /// search; Hooke & Jeeves 1961, Kolda, Lewis & Torczon 2003): each
+    /// parameter in turn is moved a step up, else down, and the move kept
+    /// when the cost falls; the steps halve each round. The root, trunk and
+    /// head go first (whole cost), then each limb (only its links move, so
+    /// only their part of the cost is recomputed). A swarm of a few dozen
+    /// particles ends near an optimum, not in it: this finishes the descent.
+    fn polish(&mut self, ev: &Evidence, fit: Fit) -> Result<Fit, Error> {
+        let rounds = self.params.polish_rounds;
+        let Some(mut best) = self.prev.filter(|_| rounds > 0) else {
+            return Ok(fit);
+        };
+        let mut evaluations = fit.evaluations;
+        let trunk: Vec<usize> = (8..12).chain(ROOT..SCALES).collect();
+        let mut step = self.params.polish_step_deg.to_radians();
+        for _ in 0..rounds {
+            for group in 0..=LIMBS.len() {
+                let (idx, limb): (&[usize], _) = match group {
+                    0 => (&trunk, None),
+                    g => (&LIMBS[g - 1], Some(g - 1)),
+                };
+                let (b, evals) = self.compass(ev, &best, idx, limb, step)?;
+                best = b;
+                evaluations += evals;
+            }
+            step *= 0.5;
+        }
+        let cost = self.fitness_of(ev, &best);
+        if cost >= fit.cost {
+            return Ok(Fit {
+                evaluations: evaluations + 1,
+                ..fit
+            });
+        }
+        self.prev = Some(best);
+        Ok(self.make_fit(fit.status, &best, cost, evaluations + 1))
+    }
+
+    /// One round of [`Tracker::polish`] over the entries `idx` of `start`
+    /// (angles step `step` radians, positions `step * POLISH_METRES_PER_RAD`
+    /// metres); `limb` names the limb when only its links move.
+    fn compass(
+        &self,
+        ev: &Evidence,
+        start: &[f32; FULL],
+        idx: &[usize],
+        limb: Option<usize>,
+        step: f32,
+    ) -> Result<([f32; FULL], usize), Error> {
+        let free: Vec<Vec<usize>> = idx.iter().map(|&i| vec![i]).collect();
+        let (lo, hi): (Vec<f64>, Vec<f64>) = idx
+            .iter()
+            .map(|&i| {
+                if i < N_ANGLES {
+                    (f64::from(self.angle_lo[i]), f64::from(self.angle_hi[i]))
+                } else {
+                    let c = f64::from(start[i]);
+                    (c - 1.0, c + 1.0)
+                }
+            })
+            .unzip();
+        let partial = limb
+            .filter(|_| self.params.fitness.form != FitnessForm::Literal)
+            .map(|li| {
+                PartialBase::new(
+                    &self.params.fitness,
+                    &self.body,
+                    self.height,
+                    &self.points_of(start),
+                    ev,
+                    &self.body.limb_links(li),
+                )
+            });
+        let mut problem = PoseProblem {
+            body: &self.body,
+            ev,
+            fitness: &self.params.fitness,
+            height: self.height,
+            base_lengths: self.base_lengths,
+            template: *start,
+            free: &free,
+            bounds: Bounds::new(lo.clone(), hi.clone())?,
+            scratch: Scratch::default(),
+            fk: Vec::new(),
+            points: vec![Vec3::ZERO; self.body.point_count()],
+            partial,
+            prior: None,
+        };
+        let mut x: Vec<f64> = idx.iter().map(|&i| f64::from(start[i])).collect();
+        let mut c = problem.eval(&x);
+        let mut evaluations = 1;
+        for k in 0..x.len() {
+            let h = f64::from(if (ROOT..ROOT + 3).contains(&idx[k]) {
+                step * POLISH_METRES_PER_RAD
+            } else {
+                step
+            });
+            let old = x[k];
+            for sign in [1.0, -1.0] {
+                x[k] = (old + sign * h).clamp(lo[k], hi[k]);
+                let cx = problem.eval(&x);
+                evaluations += 1;
+                if cx < c {
+                    c = cx;
+                    break;
+                }
+                x[k] = old;
+            }
+        }
+        let mut best = *start;
+        for (&i, &v) in idx.iter().zip(&x) {
+            best[i] = v as f32;
+        }
+        Ok((best, evaluations))
+    }
+
+    /// Refits both legs from the kept pose with the left and right legs'
+    /// angles exchanged and keeps that when it costs less.
+    fn try_leg_swap(&mut self, ev: &Evidence, fit: Fit) -> Result<Fit, Error> {
+        let Some(kept) = self.prev else {
+            return Ok(fit);
+        };
+        let swap = |p: &mut [f32; FULL]| {
+            for j in 0..4 {
+                p.swap(LIMBS[2][j], LIMBS[3][j]);
+            }
+        };
+        let mut best = kept;
+        swap(&mut best);
+        let angle_spread = f64::from(self.params.angle_spread_deg.to_radians()) * 1.5;
+        let mut total = 0;
+        for li in [2, 3] {
+            let free: Vec<Vec<usize>> = LIMBS[li].iter().map(|&i| vec![i]).collect();
+            let (b, evals, _) = self.stage(ev, &best, &free, angle_spread, 1.0, Stage::Limb(li))?;
+            total += evals;
+            best = b;
+        }
+        let c = self.fitness_of(ev, &best);
+        total += 1;
+        let evaluations = fit.evaluations + total;
+        if c >= fit.cost {
+            return Ok(Fit { evaluations, ..fit });
+        }
+        self.prev = Some(best);
+        if let Some(p2) = self.prev2.as_mut() {
+            swap(p2);
+        }
+        Ok(self.make_fit(fit.status, &best, c, evaluations))
     }
 
     /// Keeps the walking direction of tracked frames; a person walking

@@ -227,6 +227,9 @@ fn two_starts_search_twice_and_follow_the_walk() {
         let mut params = PipelineParams::default();
         params.tracker.seed = seed;
         params.tracker.prediction_starts = starts;
+        // the leg-swap check and the polish add evaluations of their own
+        params.tracker.leg_swap = false;
+        params.tracker.polish_rounds = 0;
         let mut p = pipeline_with(&scene, params);
         let (mut errors, mut evals) = (Vec::new(), Vec::new());
         for i in 0..scene.frame_count() {
@@ -494,4 +497,62 @@ fn a_search_from_a_given_pose_scores_it_and_leaves_the_tracking_alone() {
     bad[3] = f32::NAN;
     assert!(t.score(&ev, &bad, &root).is_err());
     assert!(t.search_from(&ev, &bad, &root).is_err());
+    assert!(t.set_pose(&bad, &root).is_err());
+}
+
+/// Mean distance (metres) between the fitted and the true feet and knees.
+fn leg_error(tracker: &posture::Tracker, fit: &posture::Fit, truth: &posture::JointSet) -> f32 {
+    let joints = tracker.body().joints(&fit.angles, &fit.lengths, &fit.root);
+    let legs = [
+        Joint::LeftKnee,
+        Joint::LeftFoot,
+        Joint::RightKnee,
+        Joint::RightFoot,
+    ];
+    legs.iter()
+        .map(|&j| joints[j.index()].distance(truth.get(j).expect("true leg joints")))
+        .sum::<f32>()
+        / legs.len() as f32
+}
+
+#[test]
+fn legs_fitted_the_wrong_way_round_are_swapped_back() {
+    // The walk at the frame of its longest stride after the blend: the
+    // tracker is told the last fit had the legs the wrong way round (left
+    // leg's angles on the right), and fits that frame again.
+    let scene = scene(60, 2);
+    let gap = |i: usize| {
+        let j = scene.render(i).unwrap().joints;
+        let (l, r) = (j.get(Joint::LeftFoot), j.get(Joint::RightFoot));
+        (l.unwrap() - r.unwrap()).length()
+    };
+    let frame = (35..60).max_by(|&a, &b| gap(a).total_cmp(&gap(b))).unwrap();
+    let run = |leg_swap: bool| {
+        let mut params = PipelineParams::default();
+        params.tracker.seed = 5;
+        params.tracker.leg_swap = leg_swap;
+        let mut p = pipeline_with(&scene, params);
+        let mut last = None;
+        for i in 0..=frame {
+            last = Some(scene.render(i).unwrap());
+            p.process(&last.as_ref().unwrap().depth).unwrap();
+        }
+        let truth = last.unwrap().joints;
+        let ev = p.last_evidence().expect("evidence").clone();
+        let mut t = p.tracker().clone();
+        let (mut q, root) = t.last_pose().expect("a fitted pose");
+        q[12..20].rotate_left(4);
+        t.set_pose(&q, &root).unwrap();
+        let fit = t.step(&ev, None).unwrap();
+        leg_error(&t, &fit, &truth)
+    };
+    let (with, without) = (run(true), run(false));
+    eprintln!(
+        "frame {frame}, feet {:.2} m apart: knee and foot error {with} m with the swap check, {without} m without",
+        gap(frame)
+    );
+    // without the check the legs stay swapped: the search alone does not
+    // bring a leg past the other
+    assert!(without > 0.2, "without the check: {without} m");
+    assert!(with < 0.1, "with the check: {with} m");
 }
