@@ -97,7 +97,13 @@ fn set(p: &mut PipelineParams, name: &str, value: &str) -> Result<(), String> {
         "prediction_starts" => t.prediction_starts = u()?,
         "polish_rounds" => t.polish_rounds = u()?,
         "polish_step_deg" => t.polish_step_deg = f()?,
-        "leg_swap" => t.leg_swap = value == "1" || value == "true",
+        "leg_swap" => {
+            t.leg_swap = match value {
+                "1" | "true" => true,
+                "0" | "false" => false,
+                _ => return Err(format!("leg_swap={value}: 0, 1, true or false")),
+            }
+        }
         "angle_spread_deg" => t.angle_spread_deg = f()?,
         "rotation_spread_deg" => t.rotation_spread_deg = f()?,
         "translation_spread" => t.translation_spread = f()?,

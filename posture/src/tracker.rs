@@ -14,8 +14,8 @@
 //! (damped constant velocity); each frame is searched in stages (root, trunk
 //! and head, then each limb) and the stages run twice; a weak Gaussian prior
 //! on the change from the prediction keeps poses the fitness cannot tell
-//! apart from wandering; each frame the legs are also refitted swapped
-//! left for right, and the kept fit is polished by a compass search; the
+//! apart from wandering; each predicted frame the legs are also refitted
+//! swapped left for right, and the fit is polished by a compass search; the
 //! link lengths are searched as scale factors of an average adult of the
 //! observed height (joint-centre widths for the
 //! shoulders and hips, so they stay anthropometric); a fit whose cost is high
@@ -209,19 +209,21 @@ pub struct TrackerParams {
     /// `benches/BENCHMARKS.md`, sessions 6-7). Each start costs a frame's
     /// search; the default swarms are sized for two.
     pub prediction_starts: usize,
-    /// Each frame, also refit both legs starting from the kept fit with the
-    /// left and right legs' angles exchanged, and keep that when it costs
-    /// less. Where the legs pass each other in a stride (a walk seen from
+    /// Each predicted frame (the prediction step), also refit both legs
+    /// starting from the kept fit with the left and right legs' angles
+    /// exchanged, and keep that when it costs less. Where the legs pass each other in a stride (a walk seen from
     /// the side), a local search can follow the wrong leg; the swapped
     /// fit, once the legs part, then sits in another basin that the search
     /// does not leave for ten frames or more, with both feet 40-80 cm off.
-    /// About 130 evaluations of a limb's share of the cost a frame
-    /// (`benches/BENCHMARKS.md`, session 9).
+    /// 145 evaluations a frame with the default swarms, all but one of a
+    /// limb's share of the cost (`benches/BENCHMARKS.md`, session 9).
     pub leg_swap: bool,
-    /// Rounds of the compass search that polishes each frame's fit: each
-    /// angle and root coordinate in turn moves a step up, else down, while
-    /// that lowers the cost, the steps halving each round (see
-    /// `benches/BENCHMARKS.md`, session 9). 0 disables it.
+    /// Rounds of the compass search that polishes the fit of each predicted
+    /// frame and of each fresh search from a standing pose: in each round
+    /// every angle and root coordinate in turn moves one step up, else
+    /// down, when that lowers the cost, and the steps halve from round to
+    /// round (see `benches/BENCHMARKS.md`, session 9). 0 disables it; at
+    /// most 20.
     pub polish_rounds: usize,
     /// First step of that search (degrees for the angles; the root
     /// position moves 0.3 m per radian, 1.6 cm for 3 degrees).
@@ -316,6 +318,12 @@ impl TrackerParams {
             });
         }
         positive("walk_window", self.walk_window)?;
+        if self.polish_rounds > 20 {
+            return Err(Error::InvalidParameter {
+                name: "polish_rounds",
+                reason: format!("must be at most 20, got {}", self.polish_rounds),
+            });
+        }
         for (name, v) in [
             ("polish_step_deg", self.polish_step_deg),
             ("angle_spread_deg", self.angle_spread_deg),
@@ -704,10 +712,11 @@ impl Tracker {
     }
 
     /// Makes a pose the last fitted one: the next frame's search is
-    /// predicted from it (constant position), as after a tracked frame.
-    /// The lengths stay the tracker's current ones; before the first frame
-    /// (no initial step yet) they become an average adult's of the
-    /// tracker's height, and the initial step is skipped. Useful to start
+    /// predicted from it (constant position), as after a tracked frame, and
+    /// its heading is trusted. The lengths stay the tracker's current ones;
+    /// before the first frame (no initial step yet) they become an average
+    /// adult's of the tracker's height (1.7 m unless a frame set it), the
+    /// initial step is skipped, and later height hints are not used. Useful to start
     /// tracking from a pose known otherwise, or to test the search.
     ///
     /// # Errors
@@ -722,6 +731,8 @@ impl Tracker {
         self.prev = Some(full);
         self.prev2 = None;
         self.lost = false;
+        self.last_heading = Some(full[ROOT + 3]);
+        self.since_trusted = 0;
         self.walk.clear();
         Ok(())
     }
@@ -743,8 +754,10 @@ impl Tracker {
     }
 
     /// The prediction step's staged local search (trunk, then each limb,
-    /// [`TrackerParams::refine_passes`] times) started from the given pose
-    /// rather than from the prediction, with the tracker's current lengths.
+    /// [`TrackerParams::refine_passes`] times, then the polish of
+    /// [`TrackerParams::polish_rounds`]) started from the given pose rather
+    /// than from the prediction, with the tracker's current lengths; one
+    /// start, and no leg-swap check, so that it stays near that pose.
     /// The tracker's memory of past frames is left as it was; only its
     /// random stream advances (search a clone to keep the tracking of a
     /// sequence unchanged). Useful to ask where the fitness's nearest
@@ -761,7 +774,9 @@ impl Tracker {
     ) -> Result<Fit, Error> {
         let full = self.pose_vector(angles, root)?;
         let saved = self.saved_state();
-        let fit = self.refine(ev, full, 0, TrackStatus::Tracked, Reach::Near);
+        let fit = self
+            .refine(ev, full, 0, TrackStatus::Tracked, Reach::Near)
+            .and_then(|fit| self.polish(ev, fit, TrackStatus::Tracked));
         self.restore_state(saved);
         fit
     }
@@ -983,7 +998,10 @@ impl Tracker {
         };
         let (best, evals, _) = self.run(ev, &template, &free, lo_hi, None, Stage::Init)?;
         self.prev2 = None;
-        self.refine(ev, best, evals, TrackStatus::Reacquired, Reach::Wide)
+        let fit = self.refine(ev, best, evals, TrackStatus::Reacquired, Reach::Wide)?;
+        // Polished too, so that it competes fairly with a polished
+        // prediction (`predict`, `turn_if_walking_backwards`).
+        self.polish(ev, fit, TrackStatus::Reacquired)
     }
 
     /// The heading and half-width (radians) a fresh search covers: around
@@ -1021,9 +1039,9 @@ impl Tracker {
             fit.evaluations = evaluations;
         }
         if self.params.leg_swap {
-            fit = self.try_leg_swap(ev, fit)?;
+            fit = self.try_leg_swap(ev, fit, TrackStatus::Tracked)?;
         }
-        fit = self.polish(ev, fit)?;
+        fit = self.polish(ev, fit, TrackStatus::Tracked)?;
         self.since_recovery = self.since_recovery.saturating_add(1);
         let typical = self.typical_cost.unwrap_or(fit.cost);
         let poor =
@@ -1049,14 +1067,14 @@ impl Tracker {
         Ok(fit)
     }
 
-    /// Polishes the kept fit by a compass search (coordinate pattern
-    /// search; Hooke & Jeeves 1961, Kolda, Lewis & Torczon 2003): each
-    /// parameter in turn is moved a step up, else down, and the move kept
-    /// when the cost falls; the steps halve each round. The root, trunk and
+    /// Polishes the kept fit by a compass search (the exploratory moves of
+    /// Hooke & Jeeves 1961, without their pattern moves; Kolda, Lewis &
+    /// Torczon 2003): each parameter in turn is moved a step up, else down,
+    /// and the move kept when the cost falls; the steps halve each round. The root, trunk and
     /// head go first (whole cost), then each limb (only its links move, so
     /// only their part of the cost is recomputed). A swarm of a few dozen
     /// particles ends near an optimum, not in it: this finishes the descent.
-    fn polish(&mut self, ev: &Evidence, fit: Fit) -> Result<Fit, Error> {
+    fn polish(&mut self, ev: &Evidence, fit: Fit, status: TrackStatus) -> Result<Fit, Error> {
         let rounds = self.params.polish_rounds;
         let Some(mut best) = self.prev.filter(|_| rounds > 0) else {
             return Ok(fit);
@@ -1077,14 +1095,13 @@ impl Tracker {
             step *= 0.5;
         }
         let cost = self.fitness_of(ev, &best);
-        if cost >= fit.cost {
+        if cost.is_nan() || cost >= fit.cost {
             return Ok(Fit {
                 evaluations: evaluations + 1,
                 ..fit
             });
         }
-        self.prev = Some(best);
-        Ok(self.make_fit(fit.status, &best, cost, evaluations + 1))
+        Ok(self.adopt(best, cost, status, evaluations + 1))
     }
 
     /// One round of [`Tracker::polish`] over the entries `idx` of `start`
@@ -1167,7 +1184,7 @@ impl Tracker {
 
     /// Refits both legs from the kept pose with the left and right legs'
     /// angles exchanged and keeps that when it costs less.
-    fn try_leg_swap(&mut self, ev: &Evidence, fit: Fit) -> Result<Fit, Error> {
+    fn try_leg_swap(&mut self, ev: &Evidence, fit: Fit, status: TrackStatus) -> Result<Fit, Error> {
         let Some(kept) = self.prev else {
             return Ok(fit);
         };
@@ -1189,14 +1206,38 @@ impl Tracker {
         let c = self.fitness_of(ev, &best);
         total += 1;
         let evaluations = fit.evaluations + total;
-        if c >= fit.cost {
+        if c.is_nan() || c >= fit.cost {
             return Ok(Fit { evaluations, ..fit });
         }
-        self.prev = Some(best);
         if let Some(p2) = self.prev2.as_mut() {
             swap(p2);
         }
-        Ok(self.make_fit(fit.status, &best, c, evaluations))
+        Ok(self.adopt(best, c, status, evaluations))
+    }
+
+    /// Makes `full`, which costs `cost`, the frame's fit, found by a search
+    /// that started as `status`: lost when it costs more than
+    /// [`TrackerParams::lost_cost`], and a tracked fit's heading trusted,
+    /// as [`Tracker::refine`] does.
+    fn adopt(
+        &mut self,
+        full: [f32; FULL],
+        cost: f32,
+        status: TrackStatus,
+        evaluations: usize,
+    ) -> Fit {
+        let status = if cost > self.params.lost_cost {
+            TrackStatus::Lost
+        } else {
+            status
+        };
+        self.lost = status == TrackStatus::Lost;
+        if status.is_tracked() {
+            self.last_heading = Some(full[ROOT + 3]);
+            self.since_trusted = 0;
+        }
+        self.prev = Some(full);
+        self.make_fit(status, &full, cost, evaluations)
     }
 
     /// Keeps the walking direction of tracked frames; a person walking

@@ -176,6 +176,14 @@ fn invalid_tracker_settings_are_rejected() {
             prediction_starts: 3,
             ..TrackerParams::default()
         },
+        TrackerParams {
+            polish_rounds: 21,
+            ..TrackerParams::default()
+        },
+        TrackerParams {
+            polish_step_deg: f32::NAN,
+            ..TrackerParams::default()
+        },
     ];
     for p in bad {
         assert!(
