@@ -1217,8 +1217,8 @@ impl Tracker {
 
     /// Makes `full`, which costs `cost`, the frame's fit, found by a search
     /// that started as `status`: lost when it costs more than
-    /// [`TrackerParams::lost_cost`], and a tracked fit's heading trusted,
-    /// as [`Tracker::refine`] does.
+    /// [`TrackerParams::lost_cost`], and a tracked fit's heading trusted
+    /// (the end of [`Tracker::refine`], the leg-swap check and the polish).
     fn adopt(
         &mut self,
         full: [f32; FULL],
@@ -1347,23 +1347,14 @@ impl Tracker {
             best_cost = self.fitness_of(ev, &best);
             total += 1;
         }
-        let status = if best_cost > self.params.lost_cost {
-            TrackStatus::Lost
-        } else {
-            status
-        };
-        self.lost = status == TrackStatus::Lost;
-        if status.is_tracked() {
-            self.last_heading = Some(best[ROOT + 3]);
-            self.since_trusted = 0;
-        }
-        self.prev2 = if status == TrackStatus::Tracked {
-            self.prev
+        let last = self.prev;
+        let fit = self.adopt(best, best_cost, status, total);
+        self.prev2 = if fit.status == TrackStatus::Tracked {
+            last
         } else {
             None
         };
-        self.prev = Some(best);
-        Ok(self.make_fit(status, &best, best_cost, total))
+        Ok(fit)
     }
 
     /// One stage of [`Tracker::refine`]: bounds from the anatomical limits
