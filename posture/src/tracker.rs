@@ -1127,18 +1127,7 @@ impl Tracker {
                 }
             })
             .unzip();
-        let partial = limb
-            .filter(|_| self.params.fitness.form != FitnessForm::Literal)
-            .map(|li| {
-                PartialBase::new(
-                    &self.params.fitness,
-                    &self.body,
-                    self.height,
-                    &self.points_of(start),
-                    ev,
-                    &self.body.limb_links(li),
-                )
-            });
+        let partial = limb.and_then(|li| self.limb_base(ev, start, li));
         let mut problem = PoseProblem {
             body: &self.body,
             ev,
@@ -1400,6 +1389,21 @@ impl Tracker {
         self.run(ev, centre, free, lo_hi, Some(&spread), which)
     }
 
+    /// The fixed part of the cost of `template` when only limb `li` moves,
+    /// where the fitness form allows a partial cost (not the literal one).
+    fn limb_base(&self, ev: &Evidence, template: &[f32; FULL], li: usize) -> Option<PartialBase> {
+        (self.params.fitness.form != FitnessForm::Literal).then(|| {
+            PartialBase::new(
+                &self.params.fitness,
+                &self.body,
+                self.height,
+                &self.points_of(template),
+                ev,
+                &self.body.limb_links(li),
+            )
+        })
+    }
+
     /// One PSO run over `free` entries of `template`; returns the best full
     /// vector, the evaluations and the best cost.
     fn run(
@@ -1419,20 +1423,7 @@ impl Tracker {
             .collect();
         let bounds = Bounds::new(lo, hi)?;
         let partial = match which {
-            Stage::Limb(li) | Stage::WideLimb(li)
-                if self.params.fitness.form != FitnessForm::Literal =>
-            {
-                let pts = self.points_of(template);
-                let moving = self.body.limb_links(li);
-                Some(PartialBase::new(
-                    &self.params.fitness,
-                    &self.body,
-                    self.height,
-                    &pts,
-                    ev,
-                    &moving,
-                ))
-            }
+            Stage::Limb(li) | Stage::WideLimb(li) => self.limb_base(ev, template, li),
             _ => None,
         };
         let mut problem = PoseProblem {
