@@ -17,8 +17,8 @@
 //! apart from wandering; each predicted frame the legs are also refitted
 //! swapped left for right, and the fit is polished by a compass search; the
 //! link lengths are searched as scale factors of an average adult of the
-//! observed height (joint-centre widths for the
-//! shoulders and hips, so they stay anthropometric); a fit whose cost is high
+//! observed height (joint-centre widths for the shoulders and hips, so they
+//! stay anthropometric); a fit whose cost is high
 //! (absolutely, or against the running mean) also gets a fresh search from a
 //! standing pose, within a heading window around the last trusted heading; a
 //! fit whose cost stays high is declared lost, and a lost person is found
@@ -211,10 +211,11 @@ pub struct TrackerParams {
     pub prediction_starts: usize,
     /// Each predicted frame (the prediction step), also refit both legs
     /// starting from the kept fit with the left and right legs' angles
-    /// exchanged, and keep that when it costs less. Where the legs pass each other in a stride (a walk seen from
-    /// the side), a local search can follow the wrong leg; the swapped
-    /// fit, once the legs part, then sits in another basin that the search
-    /// does not leave for ten frames or more, with both feet 40-80 cm off.
+    /// exchanged, and keep that when it costs less. Where the legs pass
+    /// each other in a stride (a walk seen from the side), a local search
+    /// can follow the wrong leg; the swapped fit, once the legs part, then
+    /// sits in another basin that the search does not leave for ten frames
+    /// or more, with both feet 40-85 cm off.
     /// 145 evaluations a frame with the default swarms, all but one of a
     /// limb's share of the cost (`benches/BENCHMARKS.md`, session 9).
     pub leg_swap: bool,
@@ -716,8 +717,8 @@ impl Tracker {
     /// its heading is trusted. The lengths stay the tracker's current ones;
     /// before the first frame (no initial step yet) they become an average
     /// adult's of the tracker's height (1.7 m unless a frame set it), the
-    /// initial step is skipped, and later height hints are not used. Useful to start
-    /// tracking from a pose known otherwise, or to test the search.
+    /// initial step is skipped, and later height hints are not used. Useful
+    /// to start tracking from a pose known otherwise, or to test the search.
     ///
     /// # Errors
     /// [`Error::NonFinite`] for a NaN or infinite angle or root entry.
@@ -1070,10 +1071,11 @@ impl Tracker {
     /// Polishes the kept fit by a compass search (the exploratory moves of
     /// Hooke & Jeeves 1961, without their pattern moves; Kolda, Lewis &
     /// Torczon 2003): each parameter in turn is moved a step up, else down,
-    /// and the move kept when the cost falls; the steps halve each round. The root, trunk and
-    /// head go first (whole cost), then each limb (only its links move, so
-    /// only their part of the cost is recomputed). A swarm of a few dozen
-    /// particles ends near an optimum, not in it: this finishes the descent.
+    /// and the move kept when the cost falls; the steps halve each round.
+    /// The root, trunk and head go first (whole cost), then each limb (only
+    /// its links move, so only their part of the cost is recomputed). A
+    /// swarm of a few dozen particles ends near an optimum, not in it: this
+    /// finishes the descent.
     fn polish(&mut self, ev: &Evidence, fit: Fit, status: TrackStatus) -> Result<Fit, Error> {
         let rounds = self.params.polish_rounds;
         let Some(mut best) = self.prev.filter(|_| rounds > 0) else {
