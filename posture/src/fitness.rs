@@ -282,13 +282,38 @@ impl Silhouette {
             }
             return (border + du + dv) * metres_per_cell;
         }
-        let [d, depth] = self.cells[v as usize * self.width + u as usize];
-        if d > 0.0 {
-            return d * metres_per_cell;
+        // The distance to the mask, interpolated between cell centres: read
+        // from the nearest cell alone it would be a staircase whose steps
+        // (a cell, 2-4 cm) are as large as the differences between good
+        // poses (measured in `benches/BENCHMARKS.md`, session 10).
+        let outside = self.distance_at(u, v) * metres_per_cell;
+        let depth = self.cells[v as usize * self.width + u as usize][1];
+        if depth == 0.0 {
+            return outside;
         }
         // Inside: the bone lies rho behind the skin; in front of that is free space.
         let gap = depth + rho - p.z;
-        gap.max(0.0) * 0.5
+        outside + gap.max(0.0) * 0.5
+    }
+}
+
+impl Silhouette {
+    /// The distance channel interpolated bilinearly between cell centres
+    /// at the continuous cell position `(u, v)` (inside the grid).
+    #[inline]
+    fn distance_at(&self, u: f32, v: f32) -> f32 {
+        let x = (u - 0.5).max(0.0);
+        let y = (v - 0.5).max(0.0);
+        let i0 = (x as usize).min(self.width - 1);
+        let j0 = (y as usize).min(self.height - 1);
+        let i1 = (i0 + 1).min(self.width - 1);
+        let j1 = (j0 + 1).min(self.height - 1);
+        let fx = (x - i0 as f32).clamp(0.0, 1.0);
+        let fy = (y - j0 as f32).clamp(0.0, 1.0);
+        let c = |i: usize, j: usize| self.cells[j * self.width + i][0];
+        let top = c(i0, j0) + (c(i1, j0) - c(i0, j0)) * fx;
+        let bottom = c(i0, j1) + (c(i1, j1) - c(i0, j1)) * fx;
+        top + (bottom - top) * fy
     }
 }
 
@@ -1347,6 +1372,33 @@ mod tests {
         assert_eq!(sil.penalty(at(45.0, 15.0), 0.05), 0.0);
         // Out of the picture at the top, where the person is not: penalised.
         assert!(sil.penalty(at(35.0, -5.0), 0.05) > 0.2);
+    }
+
+    #[test]
+    fn the_coverage_penalty_has_no_steps_at_cell_boundaries() {
+        // The person fills columns 20.. of a 40 x 30 image at 2 m; a point
+        // moves from column 10 into the person in twentieths of a pixel.
+        let k = Intrinsics::centered(40, 30, 40.0);
+        let mut pixels = Vec::new();
+        let mut points = Vec::new();
+        for v in 0..30u32 {
+            for u in 20..40u32 {
+                pixels.push((u, v));
+                points.push(k.back_project(f64::from(u), f64::from(v), 2.0));
+            }
+        }
+        let sil = Silhouette::new(&k, &pixels, &points, 1).unwrap();
+        let pen = |u: f64| sil.penalty(k.back_project(u, 15.5, 2.05), 0.05);
+        // One cell is 2.05 / 40 = 5.1 cm here: read from the nearest cell,
+        // the penalty would jump by that much at every cell boundary.
+        let mut largest_jump = 0.0f32;
+        for i in 0..300 {
+            let u = 10.0 + f64::from(i) * 0.05;
+            largest_jump = largest_jump.max((pen(u + 0.05) - pen(u)).abs());
+        }
+        assert!(largest_jump < 0.005, "largest jump {largest_jump} m");
+        assert!(pen(10.0) > 0.4, "ten cells out: {}", pen(10.0));
+        assert_eq!(pen(30.0), 0.0);
     }
 
     #[test]
