@@ -286,9 +286,9 @@ impl Silhouette {
         // from the nearest cell alone it would be a staircase whose steps
         // (a cell, 2-4 cm) are as large as the differences between good
         // poses (measured in `benches/BENCHMARKS.md`, session 10).
-        let outside = self.distance_at(u, v) * metres_per_cell;
-        let depth = self.cells[v as usize * self.width + u as usize][1];
-        if depth == 0.0 {
+        let (d, depth) = self.interpolate(u, v);
+        let outside = d * metres_per_cell;
+        if self.cells[v as usize * self.width + u as usize][1] == 0.0 {
             return outside;
         }
         // Inside: the bone lies rho behind the skin; in front of that is free space.
@@ -298,10 +298,11 @@ impl Silhouette {
 }
 
 impl Silhouette {
-    /// The distance channel interpolated bilinearly between cell centres
-    /// at the continuous cell position `(u, v)` (inside the grid).
+    /// Both channels interpolated bilinearly between cell centres at the
+    /// continuous cell position `(u, v)` (inside the grid): the distance,
+    /// and the depth over the cells that have one (0 where none has).
     #[inline]
-    fn distance_at(&self, u: f32, v: f32) -> f32 {
+    fn interpolate(&self, u: f32, v: f32) -> (f32, f32) {
         let x = (u - 0.5).max(0.0);
         let y = (v - 0.5).max(0.0);
         let i0 = (x as usize).min(self.width - 1);
@@ -310,10 +311,23 @@ impl Silhouette {
         let j1 = (j0 + 1).min(self.height - 1);
         let fx = (x - i0 as f32).clamp(0.0, 1.0);
         let fy = (y - j0 as f32).clamp(0.0, 1.0);
-        let c = |i: usize, j: usize| self.cells[j * self.width + i][0];
-        let top = c(i0, j0) + (c(i1, j0) - c(i0, j0)) * fx;
-        let bottom = c(i0, j1) + (c(i1, j1) - c(i0, j1)) * fx;
-        top + (bottom - top) * fy
+        let mut d = 0.0;
+        let mut z = 0.0;
+        let mut zw = 0.0;
+        for (i, j, w) in [
+            (i0, j0, (1.0 - fx) * (1.0 - fy)),
+            (i1, j0, fx * (1.0 - fy)),
+            (i0, j1, (1.0 - fx) * fy),
+            (i1, j1, fx * fy),
+        ] {
+            let [cd, cz] = self.cells[j * self.width + i];
+            d += w * cd;
+            if cz > 0.0 {
+                z += w * cz;
+                zw += w;
+            }
+        }
+        (d, if zw > 0.0 { z / zw } else { 0.0 })
     }
 }
 
