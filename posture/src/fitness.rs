@@ -95,7 +95,9 @@ pub struct FitnessParams {
     /// Scale of the coverage penalty: a sample this far (metres) from the
     /// silhouette or in front of the surface costs 1 (default 0.05 m).
     pub coverage_scale: f32,
-    /// Samples per link for the coverage term (default 3).
+    /// Samples per link for the coverage term (default 5; 3 measured
+    /// 0.15-0.2 cm worse once the silhouette is interpolated,
+    /// `benches/BENCHMARKS.md`, session 10).
     pub samples_per_link: usize,
     /// Weight of the collision term (arms inside the trunk, one leg
     /// through the other; see the module docs); a penetration of
@@ -126,7 +128,7 @@ impl Default for FitnessParams {
             tau: 1.5,
             coverage_weight: 1.0,
             coverage_scale: 0.05,
-            samples_per_link: 3,
+            samples_per_link: 5,
             collision_weight: 0.1,
             stance_weight: 0.03,
         }
