@@ -345,12 +345,13 @@ fn a_person_walking_away_is_turned_about() {
 }
 
 /// Mean over frames 30.. of the bundled walk of how far the fitted lower
-/// ankle is from the true lower ankle's height above the floor (metres).
-fn supporting_foot_lift(stance_weight: f32) -> f32 {
+/// ankle is from the true lower ankle's height above the floor (metres),
+/// tracked with tracker seed `seed`.
+fn supporting_foot_lift(stance_weight: f32, seed: u64) -> f32 {
     let scene = scene(70, 2);
     let floor = scene.floor_plane();
     let mut params = PipelineParams::default();
-    params.tracker.seed = 21;
+    params.tracker.seed = seed;
     params.tracker.fitness.stance_weight = stance_weight;
     let mut p = pipeline_with(&scene, params);
     let lower = |l: glam::Vec3, r: glam::Vec3| floor.height(l).min(floor.height(r));
@@ -376,8 +377,11 @@ fn supporting_foot_lift(stance_weight: f32) -> f32 {
 
 #[test]
 fn the_stance_term_puts_the_supporting_foot_on_the_floor() {
-    let with = supporting_foot_lift(FitnessParams::default().stance_weight);
-    let without = supporting_foot_lift(0.0);
+    // Three tracker seeds: one run's feet vary by a centimetre or two, as
+    // much as the term changes them once the coverage term is smooth.
+    let mean = |w: f32| (21..24).map(|s| supporting_foot_lift(w, s)).sum::<f32>() / 3.0;
+    let with = mean(FitnessParams::default().stance_weight);
+    let without = mean(0.0);
     eprintln!("supporting foot's height error (m): with {with}, without {without}");
     // The term holds the lower ankle within 2 cm of ankle height.
     assert!(with < 0.03, "with the stance term: {with} m");
