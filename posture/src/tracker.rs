@@ -223,8 +223,9 @@ pub struct TrackerParams {
     /// frame and of each fresh search from a standing pose: in each round
     /// every angle and root coordinate in turn moves one step up, else
     /// down, when that lowers the cost, and the steps halve from round to
-    /// round (see `benches/BENCHMARKS.md`, session 9). 0 disables it; at
-    /// most 20.
+    /// round (see `benches/BENCHMARKS.md`, session 9). Default 4: the
+    /// fourth round gained 0.16 cm once the coverage term was smooth
+    /// (session 10). 0 disables it; at most 20.
     pub polish_rounds: usize,
     /// First step of that search (degrees for the angles; the root
     /// position moves 0.3 m per radian, 1.6 cm for 3 degrees).
@@ -279,7 +280,7 @@ impl Default for TrackerParams {
             refine_passes: 2,
             prediction_starts: 2,
             leg_swap: true,
-            polish_rounds: 3,
+            polish_rounds: 4,
             polish_step_deg: 3.0,
             motion_prior: 0.01,
             min_nodes: 20,
