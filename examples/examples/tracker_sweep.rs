@@ -71,6 +71,7 @@ const NAMES: &[(&str, &str)] = &[
     ("weighting", "node weights: uniform, degree or inverse"),
     ("max_nodes", "GNG node cap"),
     ("signals_per_frame", "GNG signals per frame"),
+    ("silhouette_step", "image pixels per silhouette cell"),
     ("lambda", "GNG signals between insertions"),
     ("utility_k", "GNG-U removal threshold k"),
 ];
@@ -140,6 +141,7 @@ fn set(p: &mut PipelineParams, name: &str, value: &str) -> Result<(), String> {
         }
         "max_nodes" => p.gng.max_nodes = u()?,
         "signals_per_frame" => p.signals_per_frame = u()?,
+        "silhouette_step" => p.silhouette_step = u()?,
         "lambda" => p.gng.lambda = u()?,
         "utility_k" => match p.gng.utility.as_mut() {
             Some(ut) => ut.k = f()?,
