@@ -257,7 +257,7 @@ impl Silhouette {
     /// Coverage penalty of one point of the model with body radius `rho`, in
     /// metres: its distance outside the silhouette plus how far it floats in
     /// front of the observed surface. 0 when there is no silhouette.
-    #[inline]
+    #[inline(always)]
     fn penalty(&self, p: Vec3, rho: f32) -> f32 {
         let Some(k) = self.projection.as_ref() else {
             return 0.0;
@@ -303,7 +303,7 @@ impl Silhouette {
     /// Both channels interpolated bilinearly between cell centres at the
     /// continuous cell position `(u, v)` (inside the grid): the distance,
     /// and the depth over the cells that have one (0 where none has).
-    #[inline]
+    #[inline(always)]
     fn interpolate(&self, u: f32, v: f32) -> (f32, f32) {
         let x = (u - 0.5).max(0.0);
         let y = (v - 0.5).max(0.0);
