@@ -1365,20 +1365,26 @@ mod tests {
         .is_err());
     }
 
+    /// A 40 x 30 image with focal length 40 whose person fills the pixels
+    /// `cols` x `rows` at 2 m, and its silhouette at full resolution.
+    fn block_silhouette(
+        cols: std::ops::Range<u32>,
+        rows: std::ops::Range<u32>,
+    ) -> (Intrinsics, Silhouette) {
+        let k = Intrinsics::centered(40, 30, 40.0);
+        let (pixels, points): (Vec<_>, Vec<_>) = rows
+            .flat_map(|v| cols.clone().map(move |u| (u, v)))
+            .map(|(u, v)| ((u, v), k.back_project(f64::from(u), f64::from(v), 2.0)))
+            .unzip();
+        let sil = Silhouette::new(&k, &pixels, &points, 1).unwrap();
+        (k, sil)
+    }
+
     #[test]
     fn beyond_the_image_border_the_person_reaches_nothing_is_penalised() {
-        // A 40 x 30 image; the person fills columns 30.. (cut by the right
-        // border) of rows 5..25, at 2 m.
-        let k = Intrinsics::centered(40, 30, 40.0);
-        let mut pixels = Vec::new();
-        let mut points = Vec::new();
-        for v in 5..25u32 {
-            for u in 30..40u32 {
-                pixels.push((u, v));
-                points.push(k.back_project(f64::from(u), f64::from(v), 2.0));
-            }
-        }
-        let sil = Silhouette::new(&k, &pixels, &points, 1).unwrap();
+        // The person fills columns 30.. (cut by the right border) of rows
+        // 5..25.
+        let (k, sil) = block_silhouette(30..40, 5..25);
         let at = |u: f64, v: f64| k.back_project(u, v, 2.05);
         // Inside the person, behind the surface: free.
         assert_eq!(sil.penalty(at(35.0, 15.0), 0.05), 0.0);
@@ -1392,18 +1398,9 @@ mod tests {
 
     #[test]
     fn the_coverage_penalty_has_no_steps_at_cell_boundaries() {
-        // The person fills columns 20.. of a 40 x 30 image at 2 m; a point
-        // moves from column 10 into the person in twentieths of a pixel.
-        let k = Intrinsics::centered(40, 30, 40.0);
-        let mut pixels = Vec::new();
-        let mut points = Vec::new();
-        for v in 0..30u32 {
-            for u in 20..40u32 {
-                pixels.push((u, v));
-                points.push(k.back_project(f64::from(u), f64::from(v), 2.0));
-            }
-        }
-        let sil = Silhouette::new(&k, &pixels, &points, 1).unwrap();
+        // The person fills columns 20.. of every row; a point moves from
+        // column 10 into the person in twentieths of a pixel.
+        let (k, sil) = block_silhouette(20..40, 0..30);
         let pen = |u: f64| sil.penalty(k.back_project(u, 15.5, 2.05), 0.05);
         // One cell is 2.05 / 40 = 5.1 cm here: read from the nearest cell,
         // the penalty would jump by that much at every cell boundary.
