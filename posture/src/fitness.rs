@@ -22,7 +22,10 @@
 //! points sampled along each link are projected into the image; a sample that
 //! falls outside the person's silhouette costs its distance to the silhouette
 //! (from a distance transform of the mask), and a sample that floats in front
-//! of the observed surface costs that gap. Without it a limb may be parked
+//! of the observed surface costs half that gap. Both are interpolated between
+//! the silhouette's cells, so that the term has no steps where a sample
+//! crosses from one cell to the next (the mask's zero set is then half a
+//! cell inside its edge). Without it a limb may be parked
 //! anywhere the data term does not look. A sample beyond the image border,
 //! where the silhouette reaches that border, is unobserved and costs
 //! nothing (the person goes on out of the picture).
@@ -225,6 +228,7 @@ impl Silhouette {
                 reason: format!("{} pixels for {} points", pixels.len(), points.len()),
             });
         }
+        intrinsics.validate()?;
         let step = step.max(1);
         let width = (intrinsics.width as usize).div_ceil(step);
         let height = (intrinsics.height as usize).div_ceil(step);
@@ -243,6 +247,13 @@ impl Silhouette {
         Ok(Silhouette {
             width,
             height,
+            // Image coordinate u is cell coordinate u / s, and the
+            // interpolation puts cell c's value at c + 1/2, i.e. at image
+            // coordinate c s + s/2, half a pixel right of (and below) the
+            // centre of the pixels the cell holds, which is c s + (s - 1)/2
+            // (pixel u is centred at coordinate u). The centred mapping,
+            // (u + 1/2) / s, measured 0.1-0.3 cm worse (`benches/BENCHMARKS.md`,
+            // session 10), so the offset stays.
             projection: Some(CellProjection {
                 fx: (intrinsics.fx / s) as f32,
                 fy: (intrinsics.fy / s) as f32,
@@ -262,7 +273,7 @@ impl Silhouette {
         let Some(k) = self.projection.as_ref() else {
             return 0.0;
         };
-        if p.z <= 0.05 {
+        if !(p.z > 0.05 && p.z.is_finite()) {
             return 1.0;
         }
         let inv_z = 1.0 / p.z;
@@ -288,23 +299,23 @@ impl Silhouette {
         // from the nearest cell alone it would be a staircase whose steps
         // (a cell, 2-4 cm) are as large as the differences between good
         // poses (measured in `benches/BENCHMARKS.md`, session 10).
-        let (d, depth) = self.interpolate(u, v);
+        let (d, depth, share) = self.interpolate(u, v);
         let outside = d * metres_per_cell;
-        if self.cells[v as usize * self.width + u as usize][1] == 0.0 {
-            return outside;
-        }
-        // Inside: the bone lies rho behind the skin; in front of that is free space.
+        // Inside: the bone lies rho behind the skin; in front of that is
+        // free space. Weighted by the share of the four cells that see the
+        // person, so that it fades out across the mask's edge.
         let gap = depth + rho - p.z;
-        outside + gap.max(0.0) * 0.5
+        outside + share * gap.max(0.0) * 0.5
     }
 }
 
 impl Silhouette {
     /// Both channels interpolated bilinearly between cell centres at the
     /// continuous cell position `(u, v)` (inside the grid): the distance,
-    /// and the depth over the cells that have one (0 where none has).
+    /// the depth over the cells that have one (0 where none has), and the
+    /// interpolation weight of those cells (0 to 1).
     #[inline(always)]
-    fn interpolate(&self, u: f32, v: f32) -> (f32, f32) {
+    fn interpolate(&self, u: f32, v: f32) -> (f32, f32, f32) {
         let x = (u - 0.5).max(0.0);
         let y = (v - 0.5).max(0.0);
         let i0 = (x as usize).min(self.width - 1);
@@ -329,7 +340,7 @@ impl Silhouette {
                 zw += w;
             }
         }
-        (d, if zw > 0.0 { z / zw } else { 0.0 })
+        (d, if zw > 0.0 { z / zw } else { 0.0 }, zw)
     }
 }
 
@@ -1041,7 +1052,8 @@ fn coverage_sums(
 pub struct LinkSupport {
     /// Number of nodes whose nearest cylinder is the link.
     pub nodes: Vec<usize>,
-    /// Mean coverage penalty of the link's samples (metres).
+    /// Mean coverage penalty of the link's samples (metres;
+    /// [`FitnessParams::samples_per_link`] of them).
     pub coverage: Vec<f32>,
 }
 
@@ -1080,13 +1092,14 @@ pub fn link_support(
         .map(|l| {
             let rho = l.kind.radius_ratio() * body_height;
             let (a, b) = (points[l.from], points[l.to]);
-            (0..3)
+            let n = params.samples_per_link.max(1);
+            (0..n)
                 .map(|k| {
                     ev.silhouette
-                        .penalty(a + (b - a) * ((k as f32 + 0.5) / 3.0), rho)
+                        .penalty(a + (b - a) * ((k as f32 + 0.5) / n as f32), rho)
                 })
                 .sum::<f32>()
-                / 3.0
+                / n as f32
         })
         .collect();
     LinkSupport { nodes, coverage }
@@ -1401,17 +1414,26 @@ mod tests {
         // The person fills columns 20.. of every row; a point moves from
         // column 10 into the person in twentieths of a pixel.
         let (k, sil) = block_silhouette(20..40, 0..30);
-        let pen = |u: f64| sil.penalty(k.back_project(u, 15.5, 2.05), 0.05);
-        // One cell is 2.05 / 40 = 5.1 cm here: read from the nearest cell,
-        // the penalty would jump by that much at every cell boundary.
-        let mut largest_jump = 0.0f32;
-        for i in 0..300 {
-            let u = 10.0 + f64::from(i) * 0.05;
-            largest_jump = largest_jump.max((pen(u + 0.05) - pen(u)).abs());
+        // At 2.05 m the point lies behind the surface (2 m) by the radius,
+        // at 1.95 m 10 cm in front of where the bone may be, which costs
+        // half that inside the mask; the row runs off the cells' centres.
+        for (z, inside) in [(2.05, 0.0), (1.95, 0.05)] {
+            let pen = |u: f64| sil.penalty(k.back_project(u, 15.3, z), 0.05);
+            // One cell is about 5 cm here: read from the nearest cell, the
+            // penalty would jump by that much at every cell boundary.
+            let mut largest_jump = 0.0f32;
+            for i in 0..300 {
+                let u = 10.0 + f64::from(i) * 0.05;
+                largest_jump = largest_jump.max((pen(u + 0.05) - pen(u)).abs());
+            }
+            assert!(largest_jump < 0.005, "z {z}: largest jump {largest_jump} m");
+            assert!(pen(10.0) > 0.4, "z {z}: ten cells out: {}", pen(10.0));
+            assert!(
+                (pen(30.0) - inside).abs() < 1e-4,
+                "z {z}: inside: {}",
+                pen(30.0)
+            );
         }
-        assert!(largest_jump < 0.005, "largest jump {largest_jump} m");
-        assert!(pen(10.0) > 0.4, "ten cells out: {}", pen(10.0));
-        assert_eq!(pen(30.0), 0.0);
     }
 
     #[test]

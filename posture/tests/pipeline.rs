@@ -383,7 +383,8 @@ fn the_stance_term_puts_the_supporting_foot_on_the_floor() {
     let with = mean(FitnessParams::default().stance_weight);
     let without = mean(0.0);
     eprintln!("supporting foot's height error (m): with {with}, without {without}");
-    // The term holds the lower ankle within 2 cm of ankle height.
+    // The term holds the lower ankle within 3 cm of the true one's height
+    // (its tolerance is 2 cm).
     assert!(with < 0.03, "with the stance term: {with} m");
     assert!(with < without, "with {with} m, without {without} m");
 }
