@@ -299,31 +299,119 @@ impl Silhouette {
         // from the nearest cell alone it would be a staircase whose steps
         // (a cell, 2-4 cm) are as large as the differences between good
         // poses (measured in `benches/BENCHMARKS.md`, session 10).
-        let (d, depth, share) = self.interpolate(u, v);
+        let (i0, j0, fx, fy) = self.locate(u, v);
+        self.inside_penalty(i0, j0, fx, fy, metres_per_cell, p.z, rho)
+    }
+
+    /// The penalty of a sample inside the image at depth `z`, located by
+    /// [`Silhouette::locate`]: its interpolated distance to the mask, plus
+    /// the free-space gap.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn inside_penalty(
+        &self,
+        i0: usize,
+        j0: usize,
+        fx: f32,
+        fy: f32,
+        metres_per_cell: f32,
+        z: f32,
+        rho: f32,
+    ) -> f32 {
+        let (d, depth, share) = self.blend(i0, j0, fx, fy);
         let outside = d * metres_per_cell;
         // Inside: the bone lies rho behind the skin; in front of that is
         // free space. Weighted by the share of the four cells that see the
         // person, so that it fades out across the mask's edge.
-        let gap = depth + rho - p.z;
+        let gap = depth + rho - z;
         outside + share * gap.max(0.0) * 0.5
+    }
+
+    /// The sum over the first `n` of `LANES` samples (`x`, `y`, `z`, body
+    /// radius) of `min(penalty / scale, 4)`, each term equal to
+    /// [`Silhouette::penalty`]'s bit for bit. The projection and the cell
+    /// lookup run over all lanes at once (vectorised); the four cells of
+    /// each sample are then read one sample at a time.
+    fn penalty_sum(&self, s: &SampleLanes, n: usize, scale: f32) -> f32 {
+        let Some(k) = self.projection.as_ref() else {
+            return 0.0;
+        };
+        let (w, h) = (self.width as f32, self.height as f32);
+        let (wmax, hmax) = (self.width as i32 - 1, self.height as i32 - 1);
+        let mut inside = [false; LANES];
+        let mut cell = [(0i32, 0i32); LANES];
+        let mut frac = [(0.0f32, 0.0f32); LANES];
+        let mut mpc = [0.0f32; LANES];
+        for i in 0..LANES {
+            let z = s.z[i];
+            let ok = z > 0.05 && z < f32::INFINITY;
+            let inv_z = 1.0 / if ok { z } else { 1.0 };
+            let u = k.fx * s.x[i] * inv_z + k.cx;
+            let v = k.fy * s.y[i] * inv_z + k.cy;
+            // (u as usize) < width is u < width for u >= 0.
+            inside[i] = ok && u >= 0.0 && v >= 0.0 && u < w && v < h;
+            // As in `locate`, on i32 (the same values inside the image).
+            let x = (u - 0.5).max(0.0);
+            let y = (v - 0.5).max(0.0);
+            let i0 = (x as i32).clamp(0, wmax);
+            let j0 = (y as i32).clamp(0, hmax);
+            cell[i] = (i0, j0);
+            frac[i] = (
+                (x - i0 as f32).clamp(0.0, 1.0),
+                (y - j0 as f32).clamp(0.0, 1.0),
+            );
+            mpc[i] = z * k.cell_size;
+        }
+        let mut sum = 0.0f32;
+        for i in 0..n.min(LANES) {
+            let pen = if inside[i] {
+                let ((i0, j0), (fx, fy)) = (cell[i], frac[i]);
+                self.inside_penalty(i0 as usize, j0 as usize, fx, fy, mpc[i], s.z[i], s.rho[i])
+            } else {
+                self.penalty(Vec3::new(s.x[i], s.y[i], s.z[i]), s.rho[i])
+            };
+            sum += (pen / scale).min(4.0);
+        }
+        sum
     }
 }
 
+/// Samples processed together by [`Silhouette::penalty_sum`].
+const LANES: usize = 8;
+
+/// Up to [`LANES`] coverage samples, one array per coordinate.
+#[derive(Debug, Clone, Copy, Default)]
+struct SampleLanes {
+    x: [f32; LANES],
+    y: [f32; LANES],
+    z: [f32; LANES],
+    rho: [f32; LANES],
+}
+
 impl Silhouette {
-    /// Both channels interpolated bilinearly between cell centres at the
-    /// continuous cell position `(u, v)` (inside the grid): the distance,
-    /// the depth over the cells that have one (0 where none has), and the
-    /// interpolation weight of those cells (0 to 1).
+    /// The cell whose centre is up and left of the continuous cell position
+    /// `(u, v)` (inside the grid), and how far `(u, v)` lies towards the next
+    /// cell centres (0 to 1): the corners and weights of bilinear
+    /// interpolation between cell centres.
     #[inline(always)]
-    fn interpolate(&self, u: f32, v: f32) -> (f32, f32, f32) {
+    fn locate(&self, u: f32, v: f32) -> (usize, usize, f32, f32) {
         let x = (u - 0.5).max(0.0);
         let y = (v - 0.5).max(0.0);
         let i0 = (x as usize).min(self.width - 1);
         let j0 = (y as usize).min(self.height - 1);
-        let i1 = (i0 + 1).min(self.width - 1);
-        let j1 = (j0 + 1).min(self.height - 1);
         let fx = (x - i0 as f32).clamp(0.0, 1.0);
         let fy = (y - j0 as f32).clamp(0.0, 1.0);
+        (i0, j0, fx, fy)
+    }
+
+    /// Both channels interpolated bilinearly from cell `(i0, j0)` towards
+    /// the next by `(fx, fy)` (see [`Silhouette::locate`]): the distance,
+    /// the depth over the cells that have one (0 where none has), and the
+    /// interpolation weight of those cells (0 to 1).
+    #[inline(always)]
+    fn blend(&self, i0: usize, j0: usize, fx: f32, fy: f32) -> (f32, f32, f32) {
+        let i1 = (i0 + 1).min(self.width - 1);
+        let j1 = (j0 + 1).min(self.height - 1);
         let mut d = 0.0;
         let mut z = 0.0;
         let mut zw = 0.0;
@@ -1033,15 +1121,25 @@ fn coverage_sums(
 ) -> (f32, usize) {
     let s = params.samples_per_link;
     let mut sum = 0.0f32;
+    let mut lanes = SampleLanes::default();
+    let mut n = 0;
     for l in links {
         let a = points[l.from];
         let b = points[l.to];
         let rho = l.kind.radius_ratio() * body_height;
         for k in 0..s {
             let t = (k as f32 + 0.5) / s as f32;
-            let pen = ev.silhouette.penalty(a + (b - a) * t, rho) / params.coverage_scale;
-            sum += pen.min(4.0);
+            let p = a + (b - a) * t;
+            (lanes.x[n], lanes.y[n], lanes.z[n], lanes.rho[n]) = (p.x, p.y, p.z, rho);
+            n += 1;
+            if n == LANES {
+                sum += ev.silhouette.penalty_sum(&lanes, n, params.coverage_scale);
+                n = 0;
+            }
         }
+    }
+    if n > 0 {
+        sum += ev.silhouette.penalty_sum(&lanes, n, params.coverage_scale);
     }
     (sum, links.len() * s)
 }
@@ -1432,6 +1530,42 @@ mod tests {
                 (pen(30.0) - inside).abs() < 1e-4,
                 "z {z}: inside: {}",
                 pen(30.0)
+            );
+        }
+    }
+
+    #[test]
+    fn the_batched_coverage_penalty_equals_the_scalar_one_bit_for_bit() {
+        use rand::{Rng, SeedableRng};
+        let (k, sil) = block_silhouette(12..31, 4..27);
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(7);
+        for round in 0..200 {
+            let mut lanes = SampleLanes::default();
+            let n = 1 + round % LANES;
+            for i in 0..n {
+                // Inside, beside and outside the image, behind the camera,
+                // and now and then not finite.
+                let u = rng.random_range(-15.0..55.0);
+                let v = rng.random_range(-15.0..45.0);
+                let z = match rng.random_range(0..20) {
+                    0 => f64::NAN,
+                    1 => f64::INFINITY,
+                    2 => -0.5,
+                    _ => rng.random_range(1.7..2.4),
+                };
+                let p = k.back_project(u, v, if z.is_finite() { z } else { 2.0 });
+                (lanes.x[i], lanes.y[i], lanes.z[i]) = (p.x, p.y, z as f32);
+                lanes.rho[i] = rng.random_range(0.02..0.12);
+            }
+            let scalar = (0..n).fold(0.0f32, |s, i| {
+                let p = Vec3::new(lanes.x[i], lanes.y[i], lanes.z[i]);
+                s + (sil.penalty(p, lanes.rho[i]) / 0.05).min(4.0)
+            });
+            let batched = sil.penalty_sum(&lanes, n, 0.05);
+            assert_eq!(
+                batched.to_bits(),
+                scalar.to_bits(),
+                "round {round}: {batched} vs {scalar}"
             );
         }
     }
