@@ -328,11 +328,11 @@ impl Silhouette {
     }
 
     /// The sum over the first `n` of `LANES` samples (`x`, `y`, `z`, body
-    /// radius) of `min(penalty / scale, 4)`, each term equal to
+    /// radius) of `min(penalty * inv_scale, 4)`, each penalty equal to
     /// [`Silhouette::penalty`]'s bit for bit. The projection and the cell
     /// lookup run over all lanes at once (vectorised); the four cells of
     /// each sample are then read one sample at a time.
-    fn penalty_sum(&self, s: &SampleLanes, n: usize, scale: f32) -> f32 {
+    fn penalty_sum(&self, s: &SampleLanes, n: usize, inv_scale: f32) -> f32 {
         let Some(k) = self.projection.as_ref() else {
             return 0.0;
         };
@@ -370,7 +370,7 @@ impl Silhouette {
             } else {
                 self.penalty(Vec3::new(s.x[i], s.y[i], s.z[i]), s.rho[i])
             };
-            sum += (pen / scale).min(4.0);
+            sum += (pen * inv_scale).min(4.0);
         }
         sum
     }
@@ -1120,6 +1120,7 @@ fn coverage_sums(
     ev: &Evidence,
 ) -> (f32, usize) {
     let s = params.samples_per_link;
+    let inv_scale = 1.0 / params.coverage_scale;
     let mut sum = 0.0f32;
     let mut lanes = SampleLanes::default();
     let mut n = 0;
@@ -1133,13 +1134,13 @@ fn coverage_sums(
             (lanes.x[n], lanes.y[n], lanes.z[n], lanes.rho[n]) = (p.x, p.y, p.z, rho);
             n += 1;
             if n == LANES {
-                sum += ev.silhouette.penalty_sum(&lanes, n, params.coverage_scale);
+                sum += ev.silhouette.penalty_sum(&lanes, n, inv_scale);
                 n = 0;
             }
         }
     }
     if n > 0 {
-        sum += ev.silhouette.penalty_sum(&lanes, n, params.coverage_scale);
+        sum += ev.silhouette.penalty_sum(&lanes, n, inv_scale);
     }
     (sum, links.len() * s)
 }
@@ -1559,9 +1560,9 @@ mod tests {
             }
             let scalar = (0..n).fold(0.0f32, |s, i| {
                 let p = Vec3::new(lanes.x[i], lanes.y[i], lanes.z[i]);
-                s + (sil.penalty(p, lanes.rho[i]) / 0.05).min(4.0)
+                s + (sil.penalty(p, lanes.rho[i]) * 20.0).min(4.0)
             });
-            let batched = sil.penalty_sum(&lanes, n, 0.05);
+            let batched = sil.penalty_sum(&lanes, n, 20.0);
             assert_eq!(
                 batched.to_bits(),
                 scalar.to_bits(),
