@@ -337,7 +337,9 @@ impl Silhouette {
             return 0.0;
         };
         let (w, h) = (self.width as f32, self.height as f32);
-        let (wmax, hmax) = (self.width as i32 - 1, self.height as i32 - 1);
+        // Both at least 0: the grid has a cell at least (see `new`).
+        let last = |n: usize| i32::try_from(n.saturating_sub(1)).unwrap_or(i32::MAX);
+        let (wmax, hmax) = (last(self.width), last(self.height));
         let mut inside = [false; LANES];
         let mut cell = [(0i32, 0i32); LANES];
         let mut frac = [(0.0f32, 0.0f32); LANES];
