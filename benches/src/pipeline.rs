@@ -49,6 +49,7 @@ pub fn report(quick: bool) -> Option<serde_json::Value> {
     let mut p = pipeline(&clip, PipelineParams::default())?;
     let mut total = Vec::new();
     let mut gng = Vec::new();
+    let mut foreground = Vec::new();
     let mut fit = Vec::new();
     let mut evals = Vec::new();
     for (i, f) in clip.frames.iter().enumerate() {
@@ -59,6 +60,7 @@ pub fn report(quick: bool) -> Option<serde_json::Value> {
         if i > 0 {
             total.push(ms);
             gng.push(out.timings.gng_ms);
+            foreground.push(out.timings.foreground_ms);
             fit.push(out.timings.fit_ms);
             evals.push(out.evaluations as f64);
         }
@@ -73,6 +75,7 @@ pub fn report(quick: bool) -> Option<serde_json::Value> {
     Some(serde_json::json!({
         "bench": "pipeline",
         "ms_per_frame_median": round(median(&total)),
+        "foreground_ms": round(median(&foreground)),
         "gng_ms": round(median(&gng)),
         "pso_ms": round(median(&fit)),
         "fitness_ns_per_eval": fitness_ns.round(),

@@ -782,19 +782,85 @@ pub fn cost(
     ev: &Evidence,
     scratch: &mut Scratch,
 ) -> f32 {
+    cost_below(
+        params,
+        body,
+        body_height,
+        points,
+        ev,
+        scratch,
+        Abandon::NEVER,
+    )
+}
+
+/// When a cost evaluation may stop early (early abandoning, as in
+/// nearest-neighbour search over sums of non-negative terms: Rakthanmanon
+/// et al., *Searching and mining trillions of time series subsequences
+/// under dynamic time warping*, KDD 2012). The caller adds `prior` to the
+/// cost and needs the total exactly only when it is below `limit`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Abandon {
+    pub prior: f32,
+    pub limit: f32,
+}
+
+impl Abandon {
+    /// The exact cost, always.
+    pub const NEVER: Abandon = Abandon {
+        prior: 0.0,
+        limit: f32::INFINITY,
+    };
+
+    /// Whether a lower bound `lb` of the total reaches the limit.
+    #[inline(always)]
+    fn reached(self, lb: f32) -> bool {
+        lb >= self.limit && self.limit < f32::INFINITY
+    }
+}
+
+/// `stop.prior + cost(..)` bit for bit, or, once a lower bound of that
+/// total reaches `stop.limit`, that lower bound (at least the limit). Every
+/// term is non-negative, and replacing the terms not yet computed by 0 in
+/// the same sum gives a lower bound: floating-point addition and
+/// multiplication by a non-negative factor are monotone. The terms go
+/// cheapest first: collision and stance, the node term, then the coverage
+/// samples eight at a time.
+pub(crate) fn cost_below(
+    params: &FitnessParams,
+    body: &BodyModel,
+    body_height: f32,
+    points: &[Vec3],
+    ev: &Evidence,
+    scratch: &mut Scratch,
+    stop: Abandon,
+) -> f32 {
+    let collision = collision_term(params, points, body_height);
+    let stance = stance_term(params, points, body_height, ev);
+    // (0 + collision) + stance: the total with the node term at 0.
+    let lb = stop.prior + (collision + stance);
+    if stop.reached(lb) {
+        return lb;
+    }
     let data = match params.form {
         FitnessForm::Literal => literal_term(params, points, ev),
         FitnessForm::Axis | FitnessForm::Surface => {
             data_term(params, body.links(), body_height, points, ev, scratch)
         }
     };
-    let data = data
-        + collision_term(params, points, body_height)
-        + stance_term(params, points, body_height, ev);
+    let data = data + collision + stance;
     if params.coverage_weight == 0.0 {
-        return data;
+        return stop.prior + data;
     }
-    data + params.coverage_weight * coverage_term(params, body.links(), body_height, points, ev)
+    let links = body.links();
+    let count = (links.len() * params.samples_per_link) as f32;
+    let total = |sum: f32| {
+        let coverage = if count == 0.0 { 0.0 } else { sum / count };
+        stop.prior + (data + params.coverage_weight * coverage)
+    };
+    let (sum, _) = coverage_sums(params, links, body_height, points, ev, |sum| {
+        stop.reached(total(sum))
+    });
+    total(sum)
 }
 
 /// The self-collision term: how deep the arms reach into the trunk's core
@@ -1022,7 +1088,8 @@ impl PartialBase {
         fill_segments(params, &fixed, body_height, points, &mut segs);
         let mut best = vec![OUTSIDE; ev.stored_len()];
         nearest_cylinder(&segs, ev, &mut best);
-        let (coverage_sum, coverage_count) = coverage_sums(params, &fixed, body_height, points, ev);
+        let (coverage_sum, coverage_count) =
+            coverage_sums(params, &fixed, body_height, points, ev, |_| false);
         PartialBase {
             moving,
             best,
@@ -1044,6 +1111,33 @@ pub fn cost_partial(
     scratch: &mut Scratch,
     base: &PartialBase,
 ) -> f32 {
+    cost_partial_below(
+        params,
+        body_height,
+        points,
+        ev,
+        scratch,
+        base,
+        Abandon::NEVER,
+    )
+}
+
+/// [`cost_partial`] with early abandoning, as [`cost_below`] is [`cost`].
+pub(crate) fn cost_partial_below(
+    params: &FitnessParams,
+    body_height: f32,
+    points: &[Vec3],
+    ev: &Evidence,
+    scratch: &mut Scratch,
+    base: &PartialBase,
+    stop: Abandon,
+) -> f32 {
+    let collision = collision_term(params, points, body_height);
+    let stance = stance_term(params, points, body_height, ev);
+    let lb = stop.prior + (collision + stance);
+    if stop.reached(lb) {
+        return lb;
+    }
     let data = if ev.node_count() == 0 {
         0.0
     } else {
@@ -1060,20 +1154,23 @@ pub fn cost_partial(
         nearest_cylinder(&scratch.segments, ev, &mut scratch.best);
         score_nodes(params, &scratch.best, ev, &mut scratch.terms)
     };
-    let data = data
-        + collision_term(params, points, body_height)
-        + stance_term(params, points, body_height, ev);
+    let data = data + collision + stance;
     if params.coverage_weight == 0.0 {
-        return data;
+        return stop.prior + data;
     }
-    let (sum, count) = coverage_sums(params, &base.moving, body_height, points, ev);
-    let total = base.coverage_count + count;
-    let coverage = if total == 0 {
-        0.0
-    } else {
-        (base.coverage_sum + sum) / total as f32
+    let count = base.coverage_count + base.moving.len() * params.samples_per_link;
+    let total = |sum: f32| {
+        let coverage = if count == 0 {
+            0.0
+        } else {
+            (base.coverage_sum + sum) / count as f32
+        };
+        stop.prior + (data + params.coverage_weight * coverage)
     };
-    data + params.coverage_weight * coverage
+    let (sum, _) = coverage_sums(params, &base.moving, body_height, points, ev, |sum| {
+        stop.reached(total(sum))
+    });
+    total(sum)
 }
 
 /// Eq. 23 as printed: nearest joint, similarity.
@@ -1097,31 +1194,20 @@ fn literal_term(params: &FitnessParams, points: &[Vec3], ev: &Evidence) -> f32 {
     sum / ev.weight_sum
 }
 
-/// The mean coverage penalty over samples along every link (ERRATA 16).
-fn coverage_term(
-    params: &FitnessParams,
-    links: &[Link],
-    body_height: f32,
-    points: &[Vec3],
-    ev: &Evidence,
-) -> f32 {
-    let (sum, count) = coverage_sums(params, links, body_height, points, ev);
-    if count == 0 {
-        0.0
-    } else {
-        sum / count as f32
-    }
-}
-
-/// Sum and count of the coverage penalties of samples along `links`.
+/// Sum and count of the coverage penalties of samples along `links` (the
+/// coverage term of ERRATA 16 is their mean). After each batch of samples,
+/// `stop` sees the running sum; when it returns true the sum so far is
+/// returned (the count stays that of all samples).
 fn coverage_sums(
     params: &FitnessParams,
     links: &[Link],
     body_height: f32,
     points: &[Vec3],
     ev: &Evidence,
+    mut stop: impl FnMut(f32) -> bool,
 ) -> (f32, usize) {
     let s = params.samples_per_link;
+    let count = links.len() * s;
     let inv_scale = 1.0 / params.coverage_scale;
     let mut sum = 0.0f32;
     let mut lanes = SampleLanes::default();
@@ -1138,13 +1224,16 @@ fn coverage_sums(
             if n == LANES {
                 sum += ev.silhouette.penalty_sum(&lanes, n, inv_scale);
                 n = 0;
+                if stop(sum) {
+                    return (sum, count);
+                }
             }
         }
     }
     if n > 0 {
         sum += ev.silhouette.penalty_sum(&lanes, n, inv_scale);
     }
-    (sum, links.len() * s)
+    (sum, count)
 }
 
 /// Per-link support of a pose: the share of nodes whose nearest link it is
@@ -1571,6 +1660,120 @@ mod tests {
                 "round {round}: {batched} vs {scalar}"
             );
         }
+    }
+
+    /// The standing points padded to the body model's point count (the
+    /// extra points at the hands and feet) and moved by up to `jitter`
+    /// metres each.
+    fn jittered_body(rng: &mut impl rand::Rng, count: usize, jitter: f32) -> Vec<Vec3> {
+        let mut p = standing_points();
+        let ends = [
+            Joint::LeftHand,
+            Joint::RightHand,
+            Joint::LeftFoot,
+            Joint::RightFoot,
+        ];
+        while p.len() < count {
+            let k = ends[p.len() % 4].index();
+            p.push(p[k] + Vec3::new(0.0, -0.08, 0.0));
+        }
+        p.truncate(count);
+        if jitter == 0.0 {
+            return p;
+        }
+        for q in &mut p {
+            *q += Vec3::new(
+                rng.random_range(-jitter..jitter),
+                rng.random_range(-jitter..jitter),
+                rng.random_range(-jitter..jitter),
+            );
+        }
+        p
+    }
+
+    #[test]
+    fn an_abandoned_cost_is_a_lower_bound_at_the_limit_and_otherwise_exact() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(11);
+        let body = BodyModel::new(Vec3::NEG_Y);
+        let n = body.point_count();
+        let params = FitnessParams::default();
+        // Evidence: nodes around a standing body, its silhouette (the
+        // projected link samples) and the floor below its feet.
+        let truth = jittered_body(&mut rng, n, 0.0);
+        let mut nodes = Vec::new();
+        for l in body.links() {
+            for k in 0..6 {
+                let t = k as f32 / 5.0;
+                nodes.push(truth[l.from].lerp(truth[l.to], t) + Vec3::new(0.0, 0.0, -0.05));
+            }
+        }
+        let k = Intrinsics::centered(80, 60, 50.0);
+        let (pixels, points): (Vec<_>, Vec<_>) = nodes
+            .iter()
+            .filter_map(|&p| {
+                let (u, v) = k.project(p)?;
+                Some(((u as u32, v as u32), p))
+            })
+            .unzip();
+        let sil = Silhouette::new(&k, &pixels, &points, 1).unwrap();
+        let floor = Plane::from_point_normal(Vec3::new(0.0, 0.0, 0.0), Vec3::Y).unwrap();
+        let ev = Evidence::new(
+            &nodes,
+            &vec![2; nodes.len()],
+            NodeWeighting::InverseDegree,
+            Some(sil),
+        )
+        .unwrap()
+        .with_ground(floor);
+        let moving = body.limb_links(0);
+        let mut scratch = Scratch::default();
+        let (mut exact_seen, mut abandoned) = (0, 0);
+        for _ in 0..400 {
+            let pose = jittered_body(&mut rng, n, 0.12);
+            let base = PartialBase::new(
+                &params,
+                &body,
+                1.7,
+                &jittered_body(&mut rng, n, 0.05),
+                &ev,
+                &moving,
+            );
+            let prior = rng.random_range(0.0..0.05f32);
+            let full = prior + cost(&params, &body, 1.7, &pose, &ev, &mut scratch);
+            let part = prior + cost_partial(&params, 1.7, &pose, &ev, &mut scratch, &base);
+            for (exact, which) in [(full, 0), (part, 1)] {
+                let limit = exact * rng.random_range(0.6..1.4f32);
+                let stop = Abandon { prior, limit };
+                let v = if which == 0 {
+                    cost_below(&params, &body, 1.7, &pose, &ev, &mut scratch, stop)
+                } else {
+                    cost_partial_below(&params, 1.7, &pose, &ev, &mut scratch, &base, stop)
+                };
+                if v < limit {
+                    assert_eq!(v.to_bits(), exact.to_bits(), "below the limit: exact");
+                    exact_seen += 1;
+                } else {
+                    assert!(v <= exact, "{v} above the cost {exact}");
+                    abandoned += usize::from(v < exact);
+                }
+                // Without a limit: the cost itself.
+                let never = Abandon {
+                    prior,
+                    limit: f32::INFINITY,
+                };
+                let w = if which == 0 {
+                    cost_below(&params, &body, 1.7, &pose, &ev, &mut scratch, never)
+                } else {
+                    cost_partial_below(&params, 1.7, &pose, &ev, &mut scratch, &base, never)
+                };
+                assert_eq!(w.to_bits(), exact.to_bits());
+            }
+        }
+        assert!(
+            exact_seen > 100 && abandoned > 100,
+            "{exact_seen} exact, {abandoned} abandoned"
+        );
     }
 
     #[test]

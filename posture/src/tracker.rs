@@ -31,7 +31,8 @@ use rand_pcg::Pcg64Mcg;
 
 use crate::body::{BodyModel, N_ANGLES, N_LENGTHS, N_ROOT};
 use crate::fitness::{
-    cost, cost_partial, Evidence, FitnessForm, FitnessParams, PartialBase, Scratch,
+    cost, cost_below, cost_partial_below, Abandon, Evidence, FitnessForm, FitnessParams,
+    PartialBase, Scratch,
 };
 use crate::Error;
 use dh_skeleton::HumanModel;
@@ -459,6 +460,13 @@ impl MotionPrior {
 
 impl PoseProblem<'_> {
     fn eval(&mut self, x: &[f64]) -> f32 {
+        self.eval_below(x, f32::INFINITY)
+    }
+
+    /// The cost of `x` (with the motion prior), exact when below `limit`;
+    /// otherwise possibly a lower bound that is at least `limit` (see
+    /// [`Problem::cost_batch_below`]).
+    fn eval_below(&mut self, x: &[f64], limit: f32) -> f32 {
         let mut full = self.template;
         for (group, &v) in self.free.iter().zip(x) {
             for &i in group {
@@ -468,26 +476,30 @@ impl PoseProblem<'_> {
         let (q, root, lengths) = split(&full, &self.base_lengths);
         self.body
             .points(&q, &lengths, &root, &mut self.fk, &mut self.points);
-        let prior = self.prior.as_ref().map_or(0.0, |p| p.cost(x));
-        prior
-            + match &self.partial {
-                Some(base) => cost_partial(
-                    self.fitness,
-                    self.height,
-                    &self.points,
-                    self.ev,
-                    &mut self.scratch,
-                    base,
-                ),
-                None => cost(
-                    self.fitness,
-                    self.body,
-                    self.height,
-                    &self.points,
-                    self.ev,
-                    &mut self.scratch,
-                ),
-            }
+        let stop = Abandon {
+            prior: self.prior.as_ref().map_or(0.0, |p| p.cost(x)),
+            limit,
+        };
+        match &self.partial {
+            Some(base) => cost_partial_below(
+                self.fitness,
+                self.height,
+                &self.points,
+                self.ev,
+                &mut self.scratch,
+                base,
+                stop,
+            ),
+            None => cost_below(
+                self.fitness,
+                self.body,
+                self.height,
+                &self.points,
+                self.ev,
+                &mut self.scratch,
+                stop,
+            ),
+        }
     }
 }
 
@@ -523,6 +535,15 @@ impl Problem for PoseProblem<'_> {
         let d = self.free.len();
         for (x, c) in positions.chunks_exact(d).zip(costs.iter_mut()) {
             *c = f64::from(self.eval(x));
+        }
+    }
+
+    fn cost_batch_below(&mut self, positions: &[f64], limits: &[f64], costs: &mut [f64]) {
+        let d = self.free.len();
+        for ((x, c), &limit) in positions.chunks_exact(d).zip(costs.iter_mut()).zip(limits) {
+            // The limits are personal bests, costs of this problem: f32
+            // values (or infinite), so the conversion is exact.
+            *c = f64::from(self.eval_below(x, limit as f32));
         }
     }
 }
@@ -1158,7 +1179,8 @@ impl Tracker {
             let old = x[k];
             for sign in [1.0, -1.0] {
                 x[k] = (old + sign * h).clamp(lo[k], hi[k]);
-                let cx = problem.eval(&x);
+                // Only a cost below the current one is kept.
+                let cx = problem.eval_below(&x, c);
                 evaluations += 1;
                 if cx < c {
                     c = cx;

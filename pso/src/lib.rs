@@ -10,7 +10,9 @@
 //!
 //! - **Problem apart from solver**: implement [`Problem`] (dimension, bounds,
 //!   cost; optionally [`Problem::cost_batch`] to evaluate the whole swarm in
-//!   one call) or wrap a closure in [`FnProblem`].
+//!   one call, and [`Problem::cost_batch_below`] to stop evaluating a
+//!   particle once its cost reaches its personal best) or wrap a closure in
+//!   [`FnProblem`].
 //! - **Validated once**: [`PsoParams`] is a builder; [`PsoParams::build`]
 //!   checks every rule into a [`Pso`] (one [`PsoError`] variant per rule).
 //! - **Reproducible**: the RNG is passed in; it draws the initial swarm and

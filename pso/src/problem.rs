@@ -33,6 +33,27 @@ pub trait Problem {
             *c = self.cost(x);
         }
     }
+
+    /// As [`Problem::cost_batch`], for a solver that only needs particle
+    /// `i`'s cost exactly when it is below `limits[i]` (the particle's
+    /// personal best; `+inf` in the first iteration). Where the cost is at
+    /// least `limits[i]`, an implementation may stop evaluating and write
+    /// any value that is at least `limits[i]`: the solver compares the cost
+    /// with the personal best strictly (`cost < best`) and uses it for
+    /// nothing else, so the run is bit-identical. This is early abandoning,
+    /// as in nearest-neighbour search over sums of non-negative terms
+    /// (Rakthanmanon et al., *Searching and mining trillions of time series
+    /// subsequences under dynamic time warping*, KDD 2012): a cost summed
+    /// from non-negative terms can stop once the partial sum reaches the
+    /// limit. [`IterationInfo::costs`](crate::IterationInfo::costs) then
+    /// holds those values for the abandoned particles, and a NaN the
+    /// evaluation would have reached is not counted.
+    ///
+    /// The default ignores the limits and calls [`Problem::cost_batch`].
+    fn cost_batch_below(&mut self, positions: &[f64], limits: &[f64], costs: &mut [f64]) {
+        let _ = limits;
+        self.cost_batch(positions, costs);
+    }
 }
 
 impl<P: Problem + ?Sized> Problem for &mut P {
@@ -47,6 +68,9 @@ impl<P: Problem + ?Sized> Problem for &mut P {
     }
     fn cost_batch(&mut self, positions: &[f64], costs: &mut [f64]) {
         (**self).cost_batch(positions, costs);
+    }
+    fn cost_batch_below(&mut self, positions: &[f64], limits: &[f64], costs: &mut [f64]) {
+        (**self).cost_batch_below(positions, limits, costs);
     }
 }
 

@@ -68,6 +68,10 @@ pub struct IterationInfo<'a> {
     /// Current velocities, same layout.
     pub velocities: &'a [f64],
     /// The costs of the current positions (NaN already replaced by `+inf`).
+    /// For a problem that abandons evaluations
+    /// ([`Problem::cost_batch_below`](crate::Problem::cost_batch_below)),
+    /// an abandoned particle's entry is only known to be at least its
+    /// previous personal best.
     pub costs: &'a [f64],
     /// NaN costs so far.
     pub nan_costs: usize,

@@ -39,8 +39,9 @@ impl Pso {
     /// it draws the initial positions and velocities, then one word that
     /// seeds the internal stream of the iteration loop, so the same seed
     /// gives a bit-identical result. The swarm is evaluated with
-    /// [`Problem::cost_batch`] once per iteration (`particles * (iterations
-    /// + 1)` evaluations in all).
+    /// [`Problem::cost_batch_below`] (by default [`Problem::cost_batch`])
+    /// once per iteration, the personal bests as the limits
+    /// (`particles * (iterations + 1)` evaluations in all).
     ///
     /// # Errors
     /// [`PsoError::ZeroDimensions`], [`PsoError::DimensionMismatch`],
@@ -82,7 +83,7 @@ impl Pso {
             &bounds,
             init,
             rng,
-            |pos, costs| problem.cost_batch(pos, costs),
+            |pos, limits, costs| problem.cost_batch_below(pos, limits, costs),
             observer,
         )
     }
@@ -135,7 +136,7 @@ impl Pso {
             &bounds,
             init,
             rng,
-            |pos, costs| {
+            |pos, _limits, costs| {
                 pos.par_chunks_exact(dim)
                     .zip(costs.par_iter_mut())
                     .for_each(|(x, c)| *c = problem.cost(x));

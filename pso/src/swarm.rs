@@ -85,8 +85,10 @@ fn sanitize(costs: &mut [f64]) -> usize {
     nans
 }
 
-/// Runs the swarm. `eval(positions, costs)` evaluates all particles; it is the
-/// only part that may run in parallel, every random number is drawn here.
+/// Runs the swarm. `eval(positions, limits, costs)` evaluates all particles
+/// (see [`Problem::cost_batch_below`](crate::Problem::cost_batch_below) for
+/// the limits); it is the only part that may run in parallel, every random
+/// number is drawn here.
 pub(crate) fn run<R, E, O>(
     params: &PsoParams,
     bounds: &Bounds,
@@ -97,7 +99,7 @@ pub(crate) fn run<R, E, O>(
 ) -> Result<PsoResult, PsoError>
 where
     R: Rng + ?Sized,
-    E: FnMut(&[f64], &mut [f64]),
+    E: FnMut(&[f64], &[f64], &mut [f64]),
     O: FnMut(&IterationInfo<'_>) -> Control,
 {
     init.validate(bounds)?;
@@ -147,7 +149,7 @@ where
         }
     }
 
-    eval(&pos, &mut costs);
+    eval(&pos, &pbest_cost, &mut costs);
     let mut nan_costs = sanitize(&mut costs);
     let mut pbest_pos = pos.clone();
     pbest_cost.copy_from_slice(&costs);
@@ -212,7 +214,8 @@ where
             kernel.step(params.boundary, coeffs, x, v, p, g, &mut stream, &space);
         }
 
-        eval(&pos, &mut costs);
+        // Each cost matters only below the particle's personal best.
+        eval(&pos, &pbest_cost, &mut costs);
         nan_costs += sanitize(&mut costs);
         let previous = pbest_cost[best];
         for i in 0..n {

@@ -158,6 +158,75 @@ fn the_solver_evaluates_the_whole_swarm_in_one_batch_per_iteration() {
     assert!(p.batches.iter().all(|b| b.len() == 6 * 3));
 }
 
+/// The sphere summed term by term and abandoned once the partial sum
+/// reaches the limit (the early abandoning that `cost_batch_below` allows:
+/// the terms are non-negative, so a partial sum is a lower bound); records
+/// the limits it was given and how many evaluations it abandoned.
+struct Abandoning {
+    dim: usize,
+    limits: Vec<Vec<f64>>,
+    abandoned: usize,
+}
+
+impl Problem for Abandoning {
+    fn dim(&self) -> usize {
+        self.dim
+    }
+    fn bounds(&self) -> Bounds {
+        Sphere { dim: self.dim }.bounds()
+    }
+    fn cost(&self, x: &[f64]) -> f64 {
+        pso::functions::sphere(x)
+    }
+    fn cost_batch_below(&mut self, positions: &[f64], limits: &[f64], costs: &mut [f64]) {
+        self.limits.push(limits.to_vec());
+        for ((x, c), &limit) in positions.chunks_exact(self.dim).zip(costs).zip(limits) {
+            let mut sum = 0.0;
+            for (k, v) in x.iter().enumerate() {
+                sum += v * v;
+                if sum >= limit && k + 1 < x.len() {
+                    self.abandoned += 1;
+                    break;
+                }
+            }
+            *c = sum;
+        }
+    }
+}
+
+#[test]
+fn abandoning_evaluations_at_the_personal_best_changes_nothing() {
+    let pso = PsoParams::default()
+        .particles(10)
+        .iterations(40)
+        .build()
+        .unwrap();
+    let mut abandoning = Abandoning {
+        dim: 6,
+        limits: Vec::new(),
+        abandoned: 0,
+    };
+    let pruned = pso
+        .minimize(&mut abandoning, Init::Uniform, &mut rng(9))
+        .unwrap();
+    let exact = pso
+        .minimize(&mut Sphere { dim: 6 }, Init::Uniform, &mut rng(9))
+        .unwrap();
+    assert_eq!(bits(&pruned), bits(&exact));
+    assert_eq!(pruned.best_cost.to_bits(), exact.best_cost.to_bits());
+    // The first batch has no personal bests; later ones have.
+    assert!(abandoning.limits[0].iter().all(|l| l.is_infinite()));
+    assert!(abandoning.limits[1..]
+        .iter()
+        .flatten()
+        .all(|l| l.is_finite()));
+    assert!(
+        abandoning.abandoned > 10 * 40 / 4,
+        "{}",
+        abandoning.abandoned
+    );
+}
+
 #[test]
 fn warm_start_stays_around_the_centre_and_keeps_it() {
     let center = [0.5, -0.95, 0.0];
