@@ -1,6 +1,7 @@
 //! Shared code of the benches and the `report` binary. Each module measures
 //! one crate and returns the JSON line that `report` prints.
 
+pub mod fitness;
 pub mod fk;
 pub mod gng;
 pub mod pipeline;

@@ -1,6 +1,6 @@
 //! Prints one JSON line per measured component.
 //!
-//! `cargo run --release -p posture-benches --bin report -- [--quick] [fk|gng|pso|pipeline ...]`
+//! `cargo run --release -p posture-benches --bin report -- [--quick] [fk|gng|pso|fitness|pipeline ...]`
 
 type Section = (&'static str, fn(bool) -> Option<serde_json::Value>);
 
@@ -11,7 +11,7 @@ fn main() {
         match arg.as_str() {
             "--quick" => quick = true,
             "-h" | "--help" => {
-                println!("usage: report [--quick] [fk|gng|pso|pipeline ...]");
+                println!("usage: report [--quick] [fk|gng|pso|fitness|pipeline ...]");
                 return;
             }
             name if !name.starts_with('-') => only.push(name.to_owned()),
@@ -21,10 +21,11 @@ fn main() {
             }
         }
     }
-    let sections: [Section; 4] = [
+    let sections: [Section; 5] = [
         ("fk", posture_benches::fk::report),
         ("gng", posture_benches::gng::report),
         ("pso", posture_benches::pso::report),
+        ("fitness", posture_benches::fitness::report),
         ("pipeline", posture_benches::pipeline::report),
     ];
     for name in &only {
