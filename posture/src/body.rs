@@ -9,7 +9,7 @@
 //! Working relative to that base keeps the search bounds small and makes the
 //! tracker indifferent to camera tilt: the base comes from the floor normal.
 
-use dh_skeleton::{HumanModel, Joint};
+use dh_skeleton::{BatchLengths, BatchPositions, BatchRoots, HumanModel, Joint, PoseBatch};
 use glam::{Affine3A, Mat3, Vec3, Vec3A};
 
 /// Number of angles of the human model.
@@ -81,6 +81,26 @@ pub struct Link {
     pub to: usize,
     /// Body part.
     pub kind: LinkKind,
+}
+
+/// Reusable buffers of [`BodyModel::points_batch`].
+#[derive(Debug, Clone)]
+pub struct PointsBatch {
+    angles: Vec<f32>,
+    lengths: Vec<f32>,
+    roots: Vec<Affine3A>,
+    fk: BatchPositions,
+}
+
+impl Default for PointsBatch {
+    fn default() -> Self {
+        PointsBatch {
+            angles: Vec::new(),
+            lengths: Vec::new(),
+            roots: Vec::new(),
+            fk: BatchPositions::new(0, 0),
+        }
+    }
 }
 
 /// The human model prepared for fitting: which FK frames are points, the
@@ -402,6 +422,71 @@ impl BodyModel {
         for (p, &f) in points.iter_mut().zip(&self.point_frames) {
             *p = Vec3::from(scratch[f]);
         }
+        self.finish_points(&tf, points);
+    }
+
+    /// [`BodyModel::points`] for many poses at once, with the batched FK
+    /// (eight poses per SIMD group, [`KinematicTree::fk_batch`]): pose `i`
+    /// has the angles `angles[i]`, lengths `lengths[i]` and root `roots[i]`,
+    /// and its fitted points go to `points[i * point_count ..]` (resized to
+    /// hold them all). The points agree with [`BodyModel::points`] within
+    /// the FK paths' 1e-5 m (tested).
+    ///
+    /// [`KinematicTree::fk_batch`]: dh_skeleton::KinematicTree::fk_batch
+    pub fn points_batch(
+        &self,
+        angles: &[[f32; N_ANGLES]],
+        lengths: &[[f32; N_LENGTHS]],
+        roots: &[[f32; N_ROOT]],
+        scratch: &mut PointsBatch,
+        points: &mut Vec<Vec3>,
+    ) {
+        let n = angles.len().min(lengths.len()).min(roots.len());
+        let tree = self.model.tree();
+        let per = self.point_count();
+        points.clear();
+        points.resize(n * per, Vec3::splat(f32::NAN));
+        if n == 0 {
+            return;
+        }
+        scratch.angles.clear();
+        scratch.angles.extend(angles[..n].iter().flatten());
+        scratch.lengths.clear();
+        scratch.lengths.extend(lengths[..n].iter().flatten());
+        scratch.roots.clear();
+        scratch
+            .roots
+            .extend(roots[..n].iter().map(|r| self.root_transform(r)));
+        if scratch.fk.n_frames() != tree.frame_count() || scratch.fk.n_poses() != n {
+            scratch.fk = BatchPositions::new(tree.frame_count(), n);
+        }
+        let batch = PoseBatch {
+            angles: &scratch.angles,
+            lengths: BatchLengths::PerPose(&scratch.lengths),
+            roots: BatchRoots::PerPose(&scratch.roots),
+        };
+        // Only non-finite input fails: then pose by pose, so that only the
+        // poses with such input get NaN points.
+        if tree.fk_batch(&batch, &mut scratch.fk).is_err() {
+            let mut fk = Vec::new();
+            for (i, pose) in points.chunks_exact_mut(per).enumerate() {
+                self.points(&angles[i], &lengths[i], &roots[i], &mut fk, pose);
+            }
+            return;
+        }
+        let (xs, ys, zs) = scratch.fk.as_slices();
+        for (i, (pose, tf)) in points.chunks_exact_mut(per).zip(&scratch.roots).enumerate() {
+            for (p, &f) in pose.iter_mut().zip(&self.point_frames) {
+                let k = f * n + i;
+                *p = Vec3::new(xs[k], ys[k], zs[k]);
+            }
+            self.finish_points(tf, pose);
+        }
+    }
+
+    /// The fitted points that FK does not give directly: the rib points
+    /// pulled in, then the fingertips and toes (`tf` is the root).
+    fn finish_points(&self, tf: &Affine3A, points: &mut [Vec3]) {
         self.inset_ribs(points);
         let e = self.first_extra;
         let forward = tf.matrix3 * glam::Vec3A::X;
@@ -495,5 +580,62 @@ mod tests {
         assert!(lh.x > rh.x, "the left hand is on the image's right");
         assert!(j[Joint::LeftFoot.index()].y > hip.y + 0.6);
         assert!(body.links().len() >= 16);
+    }
+
+    #[test]
+    fn batched_points_agree_with_one_pose_at_a_time() {
+        let body = BodyModel::new(Vec3::NEG_Y);
+        let base = HumanModel::default_lengths().map(|v| v as f32);
+        // 11 poses: one group of eight and a partial one; varied angles,
+        // lengths and roots from a fixed sequence.
+        let mut state = 99u32;
+        let mut next = || {
+            state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (state >> 8) as f32 / (1u32 << 24) as f32 - 0.5
+        };
+        let n = 11;
+        let angles: Vec<[f32; N_ANGLES]> = (0..n)
+            .map(|_| std::array::from_fn(|_| next() * 2.0))
+            .collect();
+        let lengths: Vec<[f32; N_LENGTHS]> = (0..n)
+            .map(|_| std::array::from_fn(|k| base[k] * (1.0 + 0.3 * next())))
+            .collect();
+        let roots: Vec<[f32; N_ROOT]> = (0..n)
+            .map(|_| {
+                let r: [f32; N_ROOT] = std::array::from_fn(|_| next());
+                [r[0], r[1], 3.0 + r[2], r[3] * 6.0, r[4], r[5]]
+            })
+            .collect();
+        let mut scratch = PointsBatch::default();
+        let mut all = Vec::new();
+        body.points_batch(&angles, &lengths, &roots, &mut scratch, &mut all);
+        let per = body.point_count();
+        assert_eq!(all.len(), n * per);
+        let mut fk = Vec::new();
+        let mut one = vec![Vec3::ZERO; per];
+        for i in 0..n {
+            body.points(&angles[i], &lengths[i], &roots[i], &mut fk, &mut one);
+            for (a, b) in all[i * per..(i + 1) * per].iter().zip(&one) {
+                assert!((*a - *b).length() < 1e-5, "pose {i}: {a} against {b}");
+            }
+        }
+        // A non-finite pose gets NaN points, the others theirs.
+        let mut bad = angles.clone();
+        bad[3][0] = f32::NAN;
+        let good = all.clone();
+        body.points_batch(&bad, &lengths, &roots, &mut scratch, &mut all);
+        for i in 0..n {
+            let pose = &all[i * per..(i + 1) * per];
+            if i == 3 {
+                assert!(pose.iter().all(|p| p.is_nan()));
+            } else {
+                assert!(pose
+                    .iter()
+                    .zip(&good[i * per..])
+                    .all(|(a, b)| (*a - *b).length() < 1e-5));
+            }
+        }
+        body.points_batch(&[], &[], &[], &mut scratch, &mut all);
+        assert!(all.is_empty());
     }
 }

@@ -29,7 +29,7 @@ use pso::{Bounds, Init, Problem, Pso, PsoParams};
 use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;
 
-use crate::body::{BodyModel, N_ANGLES, N_LENGTHS, N_ROOT};
+use crate::body::{BodyModel, PointsBatch, N_ANGLES, N_LENGTHS, N_ROOT};
 use crate::fitness::{
     cost, cost_below, cost_partial_below, Abandon, Evidence, FitnessForm, FitnessParams,
     PartialBase, Scratch,
@@ -431,6 +431,7 @@ struct PoseProblem<'a> {
     scratch: Scratch,
     fk: Vec<Vec3A>,
     points: Vec<Vec3>,
+    batch: BatchScratch,
     /// The fixed part of the cost when only a limb moves.
     partial: Option<PartialBase>,
     /// The motion prior, when the stage has one.
@@ -467,15 +468,34 @@ impl PoseProblem<'_> {
     /// otherwise possibly a lower bound that is at least `limit` (see
     /// [`Problem::cost_batch_below`]).
     fn eval_below(&mut self, x: &[f64], limit: f32) -> f32 {
+        let full = self.full(x);
+        let (q, root, lengths) = split(&full, &self.base_lengths);
+        self.body
+            .points(&q, &lengths, &root, &mut self.fk, &mut self.points);
+        self.score(None, x, limit)
+    }
+
+    /// The full parameter vector of the free entries `x`.
+    fn full(&self, x: &[f64]) -> [f32; FULL] {
         let mut full = self.template;
         for (group, &v) in self.free.iter().zip(x) {
             for &i in group {
                 full[i] = v as f32;
             }
         }
-        let (q, root, lengths) = split(&full, &self.base_lengths);
-        self.body
-            .points(&q, &lengths, &root, &mut self.fk, &mut self.points);
+        full
+    }
+
+    /// The cost of `x` whose fitted points are `self.points`, or pose
+    /// `batched` of `self.batch.points` (see [`PoseProblem::eval_below`]).
+    fn score(&mut self, batched: Option<usize>, x: &[f64], limit: f32) -> f32 {
+        let points = match batched {
+            Some(i) => {
+                let per = self.body.point_count();
+                &self.batch.points[i * per..(i + 1) * per]
+            }
+            None => &self.points[..],
+        };
         let stop = Abandon {
             prior: self.prior.as_ref().map_or(0.0, |p| p.cost(x)),
             limit,
@@ -484,7 +504,7 @@ impl PoseProblem<'_> {
             Some(base) => cost_partial_below(
                 self.fitness,
                 self.height,
-                &self.points,
+                points,
                 self.ev,
                 &mut self.scratch,
                 base,
@@ -494,13 +514,24 @@ impl PoseProblem<'_> {
                 self.fitness,
                 self.body,
                 self.height,
-                &self.points,
+                points,
                 self.ev,
                 &mut self.scratch,
                 stop,
             ),
         }
     }
+}
+
+/// Buffers of [`PoseProblem`]'s batched evaluation: the poses of a swarm
+/// and their fitted points.
+#[derive(Debug, Clone, Default)]
+struct BatchScratch {
+    angles: Vec<[f32; N_ANGLES]>,
+    lengths: Vec<[f32; N_LENGTHS]>,
+    roots: Vec<[f32; N_ROOT]>,
+    fk: PointsBatch,
+    points: Vec<Vec3>,
 }
 
 impl Problem for PoseProblem<'_> {
@@ -525,6 +556,7 @@ impl Problem for PoseProblem<'_> {
             scratch: Scratch::default(),
             fk: Vec::new(),
             points: vec![Vec3::ZERO; self.body.point_count()],
+            batch: BatchScratch::default(),
             partial: self.partial.clone(),
             prior: self.prior.clone(),
         };
@@ -540,10 +572,29 @@ impl Problem for PoseProblem<'_> {
 
     fn cost_batch_below(&mut self, positions: &[f64], limits: &[f64], costs: &mut [f64]) {
         let d = self.free.len();
-        for ((x, c), &limit) in positions.chunks_exact(d).zip(costs.iter_mut()).zip(limits) {
+        // The whole swarm's forward kinematics at once (the batched FK).
+        let mut b = std::mem::take(&mut self.batch);
+        b.angles.clear();
+        b.lengths.clear();
+        b.roots.clear();
+        for x in positions.chunks_exact(d) {
+            let (q, root, lengths) = split(&self.full(x), &self.base_lengths);
+            b.angles.push(q);
+            b.lengths.push(lengths);
+            b.roots.push(root);
+        }
+        self.body
+            .points_batch(&b.angles, &b.lengths, &b.roots, &mut b.fk, &mut b.points);
+        self.batch = b;
+        for (i, ((x, c), &limit)) in positions
+            .chunks_exact(d)
+            .zip(costs.iter_mut())
+            .zip(limits)
+            .enumerate()
+        {
             // The limits are personal bests, costs of this problem: f32
             // values (or infinite), so the conversion is exact.
-            *c = f64::from(self.eval_below(x, limit as f32));
+            *c = f64::from(self.score(Some(i), x, limit as f32));
         }
     }
 }
@@ -1164,6 +1215,7 @@ impl Tracker {
             scratch: Scratch::default(),
             fk: Vec::new(),
             points: vec![Vec3::ZERO; self.body.point_count()],
+            batch: BatchScratch::default(),
             partial,
             prior: None,
         };
@@ -1463,6 +1515,7 @@ impl Tracker {
             scratch: Scratch::default(),
             fk: Vec::new(),
             points: vec![Vec3::ZERO; self.body.point_count()],
+            batch: BatchScratch::default(),
             partial,
             // The root searches of the initial step and of the fresh
             // searches (`Stage::Init`) have no prediction; their later
