@@ -973,7 +973,10 @@ fn nearest_cylinder(segs: &[Segment], ev: &Evidence, best: &mut [f32]) {
 /// [`nearest_cylinder_portable`] compiled for AVX2: eight nodes per
 /// instruction instead of four. Only plain multiplies, adds and square
 /// roots (no fused multiply-add), so its results equal the portable
-/// build's bit for bit.
+/// build's bit for bit. It also tests each block against eight cylinders'
+/// reaches at once (the portable loop tests them one at a time, with a
+/// branch each), then visits the cylinders that may touch the block in the
+/// same order: the minima, and so the results, are the same.
 ///
 /// # Safety
 /// The CPU must support AVX2.
@@ -981,7 +984,91 @@ fn nearest_cylinder(segs: &[Segment], ev: &Evidence, best: &mut [f32]) {
 #[allow(unsafe_code)]
 #[target_feature(enable = "avx2")]
 unsafe fn nearest_cylinder_avx2(segs: &[Segment], ev: &Evidence, best: &mut [f32]) {
-    nearest_cylinder_portable(segs, ev, best);
+    use std::arch::x86_64::{
+        _mm256_cmp_ps, _mm256_movemask_ps, _mm256_or_ps, _mm256_set1_ps, _mm256_setr_ps,
+        _CMP_GT_OQ, _CMP_LT_OQ,
+    };
+    const MAX_GROUPS: usize = 4;
+    // A few cylinders (a limb's) are tested faster one at a time.
+    if segs.len() < 8 || segs.len() > MAX_GROUPS * 8 {
+        nearest_cylinder_portable(segs, ev, best);
+        return;
+    }
+    // The reach boxes, eight cylinders per group, one array per bound and
+    // axis; the spare entries are empty boxes that every block misses.
+    let mut bounds = [[[0.0f32; 8]; 6]; MAX_GROUPS];
+    let groups = segs.len().div_ceil(8);
+    for (g, group) in bounds.iter_mut().enumerate().take(groups) {
+        for k in 0..8 {
+            let b: [f32; 6] = match segs.get(g * 8 + k) {
+                Some(s) => [s.lo.x, s.lo.y, s.lo.z, s.hi.x, s.hi.y, s.hi.z],
+                None => [
+                    f32::INFINITY,
+                    f32::INFINITY,
+                    f32::INFINITY,
+                    f32::NEG_INFINITY,
+                    f32::NEG_INFINITY,
+                    f32::NEG_INFINITY,
+                ],
+            };
+            for (axis, v) in b.into_iter().enumerate() {
+                group[axis][k] = v;
+            }
+        }
+    }
+    let load = |a: &[f32; 8]| _mm256_setr_ps(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7]);
+    let lanes = ev
+        .xs
+        .chunks_exact(BLOCK)
+        .zip(ev.ys.chunks_exact(BLOCK))
+        .zip(ev.zs.chunks_exact(BLOCK))
+        .zip(best.chunks_exact_mut(BLOCK));
+    for (b, (((xs, ys), zs), best)) in ev.blocks.iter().zip(lanes) {
+        let mut d = [OUTSIDE; BLOCK];
+        d.copy_from_slice(best);
+        let (blx, bly, blz) = (
+            _mm256_set1_ps(b.lo.x),
+            _mm256_set1_ps(b.lo.y),
+            _mm256_set1_ps(b.lo.z),
+        );
+        let (bhx, bhy, bhz) = (
+            _mm256_set1_ps(b.hi.x),
+            _mm256_set1_ps(b.hi.y),
+            _mm256_set1_ps(b.hi.z),
+        );
+        for (g, gb) in bounds.iter().enumerate().take(groups) {
+            // As `Segment::misses`, for eight cylinders.
+            let miss = _mm256_or_ps(
+                _mm256_or_ps(
+                    _mm256_cmp_ps::<_CMP_GT_OQ>(load(&gb[0]), bhx),
+                    _mm256_cmp_ps::<_CMP_LT_OQ>(load(&gb[3]), blx),
+                ),
+                _mm256_or_ps(
+                    _mm256_or_ps(
+                        _mm256_cmp_ps::<_CMP_GT_OQ>(load(&gb[1]), bhy),
+                        _mm256_cmp_ps::<_CMP_LT_OQ>(load(&gb[4]), bly),
+                    ),
+                    _mm256_or_ps(
+                        _mm256_cmp_ps::<_CMP_GT_OQ>(load(&gb[2]), bhz),
+                        _mm256_cmp_ps::<_CMP_LT_OQ>(load(&gb[5]), blz),
+                    ),
+                ),
+            );
+            let mut hits = !(_mm256_movemask_ps(miss) as u32) & 0xff;
+            while hits != 0 {
+                let k = hits.trailing_zeros() as usize;
+                hits &= hits - 1;
+                let Some(s) = segs.get(g * 8 + k) else {
+                    break;
+                };
+                for i in 0..BLOCK {
+                    let e = s.surface_distance(xs[i], ys[i], zs[i]);
+                    d[i] = if e < d[i] { e } else { d[i] };
+                }
+            }
+        }
+        best.copy_from_slice(&d);
+    }
 }
 
 #[inline(always)]
@@ -1406,7 +1493,9 @@ mod tests {
 
     #[test]
     fn every_build_of_the_node_loop_agrees_bit_for_bit() {
-        // 203 nodes (not a multiple of the block) around 24 segments.
+        // 203 nodes (not a multiple of the block) around 3 to 40 segments
+        // (a limb, the body's 24, and more than the AVX2 loop's 32), one of
+        // them non-finite (a NaN pose) in the larger sets.
         let mut state = 12345u32;
         let mut next = || {
             state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
@@ -1417,39 +1506,42 @@ mod tests {
             .collect();
         let ev =
             Evidence::new(&nodes, &vec![2; nodes.len()], NodeWeighting::Uniform, None).unwrap();
-        let segs: Vec<Segment> = (0..24)
-            .map(|_| {
-                let a = Vec3::new(next(), next() * 2.0, 3.0 + next());
-                let ab = Vec3::new(next(), next(), next()) * 0.6;
-                let rho = 0.03 + 0.05 * (next() + 0.5);
-                Segment::new(a, ab, rho, rho + 0.12)
-            })
-            .collect();
-        let mut dispatched = vec![OUTSIDE; ev.stored_len()];
-        nearest_cylinder(&segs, &ev, &mut dispatched);
-        let mut portable = vec![OUTSIDE; ev.stored_len()];
-        nearest_cylinder_portable(&segs, &ev, &mut portable);
-        // every node against every segment, no blocks skipped
-        let scalar: Vec<f32> = (0..nodes.len())
-            .map(|k| {
-                let g = ev.at(k);
-                segs.iter()
-                    .map(|s| s.score_distance(g))
-                    .fold(OUTSIDE, f32::min)
-            })
-            .collect();
-        let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-        assert_eq!(bits(&dispatched), bits(&portable));
-        let n = nodes.len();
-        assert_eq!(bits(&portable[..n]), bits(&scalar));
-        // the padding that fills the last block is out of every reach
-        assert!(portable[n..].iter().all(|&d| d == OUTSIDE));
-        assert!(portable.iter().any(|&d| d < OUTSIDE), "some node inside");
-        assert!(portable[..n].contains(&OUTSIDE), "some node outside");
+        for count in [3, 9, 24, 40] {
+            let mut segs: Vec<Segment> = (0..count)
+                .map(|_| {
+                    let a = Vec3::new(next(), next() * 2.0, 3.0 + next());
+                    let ab = Vec3::new(next(), next(), next()) * 0.6;
+                    let rho = 0.03 + 0.05 * (next() + 0.5);
+                    Segment::new(a, ab, rho, rho + 0.12)
+                })
+                .collect();
+            if count > 3 {
+                segs[5] = Segment::new(Vec3::NAN, Vec3::X, 0.05, 0.17);
+            }
+            let mut dispatched = vec![OUTSIDE; ev.stored_len()];
+            nearest_cylinder(&segs, &ev, &mut dispatched);
+            let mut portable = vec![OUTSIDE; ev.stored_len()];
+            nearest_cylinder_portable(&segs, &ev, &mut portable);
+            // every node against every segment, no blocks skipped
+            let scalar: Vec<f32> = (0..nodes.len())
+                .map(|k| {
+                    let g = ev.at(k);
+                    segs.iter()
+                        .map(|s| s.score_distance(g))
+                        .fold(OUTSIDE, |m, e| if e < m { e } else { m })
+                })
+                .collect();
+            let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&dispatched), bits(&portable), "{count} segments");
+            let n = nodes.len();
+            assert_eq!(bits(&portable[..n]), bits(&scalar), "{count} segments");
+            // the padding that fills the last block is out of every reach
+            assert!(portable[n..].iter().all(|&d| d == OUTSIDE));
+            assert!(portable.iter().any(|&d| d < OUTSIDE), "some node inside");
+            assert!(portable[..n].contains(&OUTSIDE), "some node outside");
+        }
     }
 
-    /// A 1.7 m body standing upright (y up), arms hanging 0.2 m out from
-    /// the spine, as fitted points (16 joints, then unused entries).
     fn standing_points() -> Vec<Vec3> {
         let mut p = vec![Vec3::ZERO; 24];
         let mut set = |j: Joint, x: f32, y: f32| p[j.index()] = Vec3::new(x, y, 3.0);
