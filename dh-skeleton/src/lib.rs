@@ -73,3 +73,4 @@ pub use joint::{Joint, ParseJointError};
 pub use root::RootPose;
 pub use spec::{DhRow, FrameKind, FrameSpec, Param, IDENTITY_ROTATION};
 pub use tree::{KinematicTree, ResolvedFrame};
+pub use trig::sin_cos;

@@ -28,9 +28,18 @@ const C4: f32 = 1.0 / 24.0;
 const C6: f32 = -1.0 / 720.0;
 const C8: f32 = 1.0 / 40_320.0;
 
-/// `(sin x, cos x)`, absolute error below 3e-7 for `|x| < 1e4`.
+/// `(sin x, cos x)`, absolute error below 3e-7 for `|x| < 1e4` (see the
+/// module docs); a non-finite `x` gives NaN. The FK paths' sine and cosine,
+/// public for code that builds its own rotations next to them (libm's
+/// `f32::sin_cos` is a call per value and does not vectorise).
+///
+/// ```
+/// let (s, c) = dh_skeleton::sin_cos(0.5);
+/// assert!((s - 0.5f32.sin()).abs() < 3e-7 && (c - 0.5f32.cos()).abs() < 3e-7);
+/// ```
 #[inline(always)]
-pub(crate) fn sin_cos(x: f32) -> (f32, f32) {
+#[must_use]
+pub fn sin_cos(x: f32) -> (f32, f32) {
     let shifted = x * FRAC_2_PI + ROUND_MAGIC;
     let quadrant = shifted.to_bits() & 3;
     let k = shifted - ROUND_MAGIC;

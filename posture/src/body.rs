@@ -394,10 +394,15 @@ impl BodyModel {
     /// `T(t) * base * Rz(yaw) * Ry(pitch) * Rx(roll)`.
     #[must_use]
     pub fn root_transform(&self, root: &[f32; N_ROOT]) -> Affine3A {
-        let rot = self.base
-            * Mat3::from_rotation_z(root[3])
-            * Mat3::from_rotation_y(root[4])
-            * Mat3::from_rotation_x(root[5]);
+        // The FK's polynomial sine and cosine (3e-7), not libm's: this runs
+        // for every pose a swarm evaluates.
+        let (sz, cz) = dh_skeleton::sin_cos(root[3]);
+        let (sy, cy) = dh_skeleton::sin_cos(root[4]);
+        let (sx, cx) = dh_skeleton::sin_cos(root[5]);
+        let rz = Mat3::from_cols(Vec3::new(cz, sz, 0.0), Vec3::new(-sz, cz, 0.0), Vec3::Z);
+        let ry = Mat3::from_cols(Vec3::new(cy, 0.0, -sy), Vec3::Y, Vec3::new(sy, 0.0, cy));
+        let rx = Mat3::from_cols(Vec3::X, Vec3::new(0.0, cx, sx), Vec3::new(0.0, -sx, cx));
+        let rot = self.base * rz * ry * rx;
         Affine3A::from_mat3_translation(rot, Vec3::new(root[0], root[1], root[2]))
     }
 

@@ -1111,8 +1111,21 @@ fn score_nodes(params: &FitnessParams, best: &[f32], ev: &Evidence, terms: &mut 
         w * d
     }));
     // Summed in the order the nodes were given, so that the cost does not
-    // depend on how they are stored.
-    let sum = ev.pos.iter().fold(0.0f32, |s, &k| s + terms[k as usize]);
+    // depend on how they are stored: node i into accumulator i mod 8, then
+    // the accumulators in a fixed tree. Eight independent chains of
+    // additions instead of one (whose latency bounded the loop).
+    let mut acc = [0.0f32; 8];
+    let chunks = ev.pos.chunks_exact(8);
+    let rest = chunks.remainder();
+    for c in chunks {
+        for (a, &k) in acc.iter_mut().zip(c) {
+            *a += terms[k as usize];
+        }
+    }
+    for (a, &k) in acc.iter_mut().zip(rest) {
+        *a += terms[k as usize];
+    }
+    let sum = ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
     sum / ev.weight_sum
 }
 
