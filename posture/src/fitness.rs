@@ -333,6 +333,17 @@ impl Silhouette {
     /// lookup run over all lanes at once (vectorised); the four cells of
     /// each sample are then read one sample at a time.
     fn penalty_sum(&self, s: &SampleLanes, n: usize, inv_scale: f32) -> f32 {
+        #[cfg(target_arch = "x86_64")]
+        let gather = std::arch::is_x86_feature_detected!("avx2");
+        #[cfg(not(target_arch = "x86_64"))]
+        let gather = false;
+        self.penalty_sum_with(s, n, inv_scale, gather)
+    }
+
+    /// [`Silhouette::penalty_sum`], with the AVX2 gathers when `gather` and
+    /// the CPU has AVX2, else the cells read one sample at a time.
+    #[inline(always)]
+    fn penalty_sum_with(&self, s: &SampleLanes, n: usize, inv_scale: f32, gather: bool) -> f32 {
         let Some(k) = self.projection.as_ref() else {
             return 0.0;
         };
@@ -364,17 +375,129 @@ impl Silhouette {
             );
             mpc[i] = z * k.cell_size;
         }
+        let mut gathered = None;
+        #[cfg(target_arch = "x86_64")]
+        if gather && std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU reported AVX2, which `inside_lanes_avx2`
+            // requires; `cell` holds cells of this grid (clamped above).
+            #[allow(unsafe_code)]
+            let pen = unsafe { self.inside_lanes_avx2(&cell, &frac, &mpc, s) };
+            gathered = Some(pen);
+        }
         let mut sum = 0.0f32;
         for i in 0..n.min(LANES) {
             let pen = if inside[i] {
-                let ((i0, j0), (fx, fy)) = (cell[i], frac[i]);
-                self.inside_penalty(i0 as usize, j0 as usize, fx, fy, mpc[i], s.z[i], s.rho[i])
+                match &gathered {
+                    Some(pen) => pen[i],
+                    None => {
+                        let ((i0, j0), (fx, fy)) = (cell[i], frac[i]);
+                        self.inside_penalty(
+                            i0 as usize,
+                            j0 as usize,
+                            fx,
+                            fy,
+                            mpc[i],
+                            s.z[i],
+                            s.rho[i],
+                        )
+                    }
+                }
             } else {
                 self.penalty(Vec3::new(s.x[i], s.y[i], s.z[i]), s.rho[i])
             };
             sum += (pen * inv_scale).min(4.0);
         }
         sum
+    }
+
+    /// [`Silhouette::inside_penalty`] for all eight lanes at once, the four
+    /// cells of each sample read with AVX2 gathers; the same operations in
+    /// the same order (no fused multiply-add), so each lane's value equals
+    /// the scalar one bit for bit. A corner without depth adds `w * 0` to
+    /// the depth sum and nothing to its weight, as the scalar branch skips
+    /// it. Lanes outside the image get meaningless values (the caller
+    /// ignores them).
+    ///
+    /// # Safety
+    /// The CPU must support AVX2, and every `cell` must lie in the grid
+    /// (`0 <= i < width`, `0 <= j < height`).
+    #[cfg(target_arch = "x86_64")]
+    #[allow(unsafe_code)]
+    #[target_feature(enable = "avx2")]
+    unsafe fn inside_lanes_avx2(
+        &self,
+        cell: &[(i32, i32); LANES],
+        frac: &[(f32, f32); LANES],
+        mpc: &[f32; LANES],
+        s: &SampleLanes,
+    ) -> [f32; LANES] {
+        use std::arch::x86_64::{
+            __m256, __m256i, _mm256_add_epi32, _mm256_add_ps, _mm256_and_ps, _mm256_blendv_ps,
+            _mm256_cmp_ps, _mm256_div_ps, _mm256_i32gather_ps, _mm256_max_ps, _mm256_min_epi32,
+            _mm256_mul_ps, _mm256_mullo_epi32, _mm256_set1_epi32, _mm256_set1_ps,
+            _mm256_setr_epi32, _mm256_setr_ps, _mm256_setzero_ps, _mm256_sub_ps, _CMP_GT_OQ,
+        };
+        let ps = |a: [f32; LANES]| _mm256_setr_ps(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7]);
+        let epi =
+            |a: [i32; LANES]| _mm256_setr_epi32(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7]);
+        // Both at least 0: the grid has a cell at least (see `new`).
+        let last = |n: usize| i32::try_from(n.saturating_sub(1)).unwrap_or(i32::MAX);
+        let (wmax, hmax) = (
+            _mm256_set1_epi32(last(self.width)),
+            _mm256_set1_epi32(last(self.height)),
+        );
+        let one_i = _mm256_set1_epi32(1);
+        let i0 = epi(std::array::from_fn(|k| cell[k].0));
+        let j0 = epi(std::array::from_fn(|k| cell[k].1));
+        let i1 = _mm256_min_epi32(_mm256_add_epi32(i0, one_i), wmax);
+        let j1 = _mm256_min_epi32(_mm256_add_epi32(j0, one_i), hmax);
+        let fx = ps(std::array::from_fn(|k| frac[k].0));
+        let fy = ps(std::array::from_fn(|k| frac[k].1));
+        let one = _mm256_set1_ps(1.0);
+        let (gx, gy) = (_mm256_sub_ps(one, fx), _mm256_sub_ps(one, fy));
+        let w = i32::try_from(self.width).unwrap_or(i32::MAX);
+        let row = |j: __m256i| _mm256_mullo_epi32(j, _mm256_set1_epi32(w));
+        let (r0, r1) = (row(j0), row(j1));
+        let base = self.cells.as_ptr().cast::<f32>();
+        let zero = _mm256_setzero_ps();
+        let mut d = zero;
+        let mut z = zero;
+        let mut zw = zero;
+        for (idx, weight) in [
+            (_mm256_add_epi32(r0, i0), _mm256_mul_ps(gx, gy)),
+            (_mm256_add_epi32(r0, i1), _mm256_mul_ps(fx, gy)),
+            (_mm256_add_epi32(r1, i0), _mm256_mul_ps(gx, fy)),
+            (_mm256_add_epi32(r1, i1), _mm256_mul_ps(fx, fy)),
+        ] {
+            // Cell k's distance is float 2k of the grid, its depth 2k + 1.
+            let at = _mm256_add_epi32(idx, idx);
+            // SAFETY: 0 <= i <= width - 1 and 0 <= j <= height - 1 (the
+            // caller's cells, and i1, j1 clamped to the last), so
+            // 2 (j width + i) + 1 < 2 width height = the floats of `cells`.
+            let (cd, cz): (__m256, __m256) = unsafe {
+                (
+                    _mm256_i32gather_ps::<4>(base, at),
+                    _mm256_i32gather_ps::<4>(base, _mm256_add_epi32(at, one_i)),
+                )
+            };
+            d = _mm256_add_ps(d, _mm256_mul_ps(weight, cd));
+            let has = _mm256_cmp_ps::<_CMP_GT_OQ>(cz, zero);
+            z = _mm256_add_ps(z, _mm256_and_ps(has, _mm256_mul_ps(weight, cz)));
+            zw = _mm256_add_ps(zw, _mm256_and_ps(has, weight));
+        }
+        let seen = _mm256_cmp_ps::<_CMP_GT_OQ>(zw, zero);
+        let depth = _mm256_blendv_ps(zero, _mm256_div_ps(z, zw), seen);
+        let outside = _mm256_mul_ps(d, ps(*mpc));
+        let gap = _mm256_sub_ps(_mm256_add_ps(depth, ps(s.rho)), ps(s.z));
+        let pen = _mm256_add_ps(
+            outside,
+            _mm256_mul_ps(
+                _mm256_mul_ps(zw, _mm256_max_ps(gap, zero)),
+                _mm256_set1_ps(0.5),
+            ),
+        );
+        // SAFETY: `__m256` is eight `f32` lanes, in order.
+        unsafe { std::mem::transmute::<__m256, [f32; LANES]>(pen) }
     }
 }
 
@@ -1758,12 +1881,16 @@ mod tests {
                 let p = Vec3::new(lanes.x[i], lanes.y[i], lanes.z[i]);
                 s + (sil.penalty(p, lanes.rho[i]) * 20.0).min(4.0)
             });
-            let batched = sil.penalty_sum(&lanes, n, 20.0);
-            assert_eq!(
-                batched.to_bits(),
-                scalar.to_bits(),
-                "round {round}: {batched} vs {scalar}"
-            );
+            // Both builds: AVX2 gathers (where the CPU has them) and the
+            // cells read one sample at a time.
+            for gather in [true, false] {
+                let batched = sil.penalty_sum_with(&lanes, n, 20.0, gather);
+                assert_eq!(
+                    batched.to_bits(),
+                    scalar.to_bits(),
+                    "round {round}, gather {gather}: {batched} vs {scalar}"
+                );
+            }
         }
     }
 
