@@ -558,53 +558,57 @@ impl Silhouette {
 }
 
 /// Two-pass 3-4 chamfer distance (Borgefors 1986) to the non-zero cells of
-/// `occupied`, in cells.
+/// `occupied`, in cells. Each pass takes a row's three neighbours in the
+/// previous row for all its cells at once (a loop that vectorises), then
+/// sweeps the row for the neighbour beside each cell: the minimum over the
+/// same candidates as a cell-by-cell pass, so the same distances.
 fn chamfer_distance(occupied: &[f32], w: usize, h: usize) -> Vec<f32> {
     const BIG: f32 = 1.0e6;
     let mut d: Vec<f32> = occupied
         .iter()
         .map(|&z| if z > 0.0 { 0.0 } else { BIG })
         .collect();
-    if w == 0 || h == 0 {
+    if w == 0 || h == 0 || d.len() < w * h {
         return d;
     }
     let (a, b) = (1.0f32, 1.4f32);
+    // The neighbours in row `from` of each cell of row `to`.
+    let from_row = |d: &mut [f32], from: usize, to: usize| {
+        let (src, dst) = if from < to {
+            let (lo, hi) = d.split_at_mut(to * w);
+            (&lo[from * w..(from + 1) * w], &mut hi[..w])
+        } else {
+            let (lo, hi) = d.split_at_mut(from * w);
+            (&hi[..w], &mut lo[to * w..(to + 1) * w])
+        };
+        dst[0] = dst[0].min(src[0] + a);
+        if w > 1 {
+            dst[0] = dst[0].min(src[1] + b);
+            dst[w - 1] = dst[w - 1].min(src[w - 1] + a).min(src[w - 2] + b);
+        }
+        for x in 1..w.saturating_sub(1) {
+            dst[x] = dst[x]
+                .min(src[x] + a)
+                .min(src[x - 1] + b)
+                .min(src[x + 1] + b);
+        }
+    };
     for y in 0..h {
-        for x in 0..w {
-            let i = y * w + x;
-            let mut v = d[i];
-            if x > 0 {
-                v = v.min(d[i - 1] + a);
-            }
-            if y > 0 {
-                v = v.min(d[i - w] + a);
-                if x > 0 {
-                    v = v.min(d[i - w - 1] + b);
-                }
-                if x + 1 < w {
-                    v = v.min(d[i - w + 1] + b);
-                }
-            }
-            d[i] = v;
+        if y > 0 {
+            from_row(&mut d, y - 1, y);
+        }
+        let row = &mut d[y * w..(y + 1) * w];
+        for x in 1..w {
+            row[x] = row[x].min(row[x - 1] + a);
         }
     }
     for y in (0..h).rev() {
-        for x in (0..w).rev() {
-            let i = y * w + x;
-            let mut v = d[i];
-            if x + 1 < w {
-                v = v.min(d[i + 1] + a);
-            }
-            if y + 1 < h {
-                v = v.min(d[i + w] + a);
-                if x + 1 < w {
-                    v = v.min(d[i + w + 1] + b);
-                }
-                if x > 0 {
-                    v = v.min(d[i + w - 1] + b);
-                }
-            }
-            d[i] = v;
+        if y + 1 < h {
+            from_row(&mut d, y + 1, y);
+        }
+        let row = &mut d[y * w..(y + 1) * w];
+        for x in (0..w - 1).rev() {
+            row[x] = row[x].min(row[x + 1] + a);
         }
     }
     // No mask at all: no coverage information.
@@ -1077,20 +1081,22 @@ fn fill_segments(
 /// A node outside every cylinder.
 const OUTSIDE: f32 = 1.0e9;
 
-/// Min-merges into `best` each node's distance to the nearest cylinder
-/// surface (or axis) among `links`, `OUTSIDE` where no cylinder holds it.
-fn nearest_cylinder(segs: &[Segment], ev: &Evidence, best: &mut [f32]) {
+/// Writes into `best` each node's distance to the nearest cylinder surface
+/// (or axis) among `segs`, min-merged with `init` (the distances to other
+/// cylinders) when given; `OUTSIDE` where no cylinder holds it. `best` (and
+/// `init`) hold the evidence's stored nodes.
+fn nearest_cylinder(segs: &[Segment], ev: &Evidence, init: Option<&[f32]>, best: &mut [f32]) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         #[allow(unsafe_code)]
         // SAFETY: the CPU reported AVX2, all that `nearest_cylinder_avx2`
         // requires; its body is safe code.
         unsafe {
-            nearest_cylinder_avx2(segs, ev, best);
+            nearest_cylinder_avx2(segs, ev, init, best);
         }
         return;
     }
-    nearest_cylinder_portable(segs, ev, best);
+    nearest_cylinder_portable(segs, ev, init, best);
 }
 
 /// [`nearest_cylinder_portable`] compiled for AVX2: eight nodes per
@@ -1106,7 +1112,12 @@ fn nearest_cylinder(segs: &[Segment], ev: &Evidence, best: &mut [f32]) {
 #[cfg(target_arch = "x86_64")]
 #[allow(unsafe_code)]
 #[target_feature(enable = "avx2")]
-unsafe fn nearest_cylinder_avx2(segs: &[Segment], ev: &Evidence, best: &mut [f32]) {
+unsafe fn nearest_cylinder_avx2(
+    segs: &[Segment],
+    ev: &Evidence,
+    init: Option<&[f32]>,
+    best: &mut [f32],
+) {
     use std::arch::x86_64::{
         _mm256_cmp_ps, _mm256_movemask_ps, _mm256_or_ps, _mm256_set1_ps, _mm256_setr_ps,
         _CMP_GT_OQ, _CMP_LT_OQ,
@@ -1114,7 +1125,7 @@ unsafe fn nearest_cylinder_avx2(segs: &[Segment], ev: &Evidence, best: &mut [f32
     const MAX_GROUPS: usize = 4;
     // A few cylinders (a limb's) are tested faster one at a time.
     if segs.len() < 8 || segs.len() > MAX_GROUPS * 8 {
-        nearest_cylinder_portable(segs, ev, best);
+        nearest_cylinder_portable(segs, ev, init, best);
         return;
     }
     // The reach boxes, eight cylinders per group, one array per bound and
@@ -1146,9 +1157,11 @@ unsafe fn nearest_cylinder_avx2(segs: &[Segment], ev: &Evidence, best: &mut [f32
         .zip(ev.ys.chunks_exact(BLOCK))
         .zip(ev.zs.chunks_exact(BLOCK))
         .zip(best.chunks_exact_mut(BLOCK));
-    for (b, (((xs, ys), zs), best)) in ev.blocks.iter().zip(lanes) {
+    for (k, (b, (((xs, ys), zs), best))) in ev.blocks.iter().zip(lanes).enumerate() {
         let mut d = [OUTSIDE; BLOCK];
-        d.copy_from_slice(best);
+        if let Some(from) = init.and_then(|v| v.get(k * BLOCK..(k + 1) * BLOCK)) {
+            d.copy_from_slice(from);
+        }
         let (blx, bly, blz) = (
             _mm256_set1_ps(b.lo.x),
             _mm256_set1_ps(b.lo.y),
@@ -1195,16 +1208,23 @@ unsafe fn nearest_cylinder_avx2(segs: &[Segment], ev: &Evidence, best: &mut [f32
 }
 
 #[inline(always)]
-fn nearest_cylinder_portable(segs: &[Segment], ev: &Evidence, best: &mut [f32]) {
+fn nearest_cylinder_portable(
+    segs: &[Segment],
+    ev: &Evidence,
+    init: Option<&[f32]>,
+    best: &mut [f32],
+) {
     let lanes = ev
         .xs
         .chunks_exact(BLOCK)
         .zip(ev.ys.chunks_exact(BLOCK))
         .zip(ev.zs.chunks_exact(BLOCK))
         .zip(best.chunks_exact_mut(BLOCK));
-    for (b, (((xs, ys), zs), best)) in ev.blocks.iter().zip(lanes) {
+    for (k, (b, (((xs, ys), zs), best))) in ev.blocks.iter().zip(lanes).enumerate() {
         let mut d = [OUTSIDE; BLOCK];
-        d.copy_from_slice(best);
+        if let Some(from) = init.and_then(|v| v.get(k * BLOCK..(k + 1) * BLOCK)) {
+            d.copy_from_slice(from);
+        }
         for s in segs {
             // A node beyond the reach would score `OUTSIDE`, which the
             // minimum ignores: skipping the block changes nothing.
@@ -1266,9 +1286,8 @@ fn data_term(
         return 0.0;
     }
     fill_segments(params, links, body_height, points, &mut scratch.segments);
-    scratch.best.clear();
     scratch.best.resize(ev.stored_len(), OUTSIDE);
-    nearest_cylinder(&scratch.segments, ev, &mut scratch.best);
+    nearest_cylinder(&scratch.segments, ev, None, &mut scratch.best);
     score_nodes(params, &scratch.best, ev, &mut scratch.terms)
 }
 
@@ -1310,7 +1329,7 @@ impl PartialBase {
         let mut segs = Vec::new();
         fill_segments(params, &fixed, body_height, points, &mut segs);
         let mut best = vec![OUTSIDE; ev.stored_len()];
-        nearest_cylinder(&segs, ev, &mut best);
+        nearest_cylinder(&segs, ev, None, &mut best);
         let (coverage_sum, coverage_count) =
             coverage_sums(params, &fixed, body_height, points, ev, |_| false);
         PartialBase {
@@ -1372,9 +1391,8 @@ pub(crate) fn cost_partial_below(
             &mut scratch.segments,
         );
         debug_assert_eq!(base.best.len(), ev.stored_len(), "base from other evidence");
-        scratch.best.clear();
-        scratch.best.extend_from_slice(&base.best);
-        nearest_cylinder(&scratch.segments, ev, &mut scratch.best);
+        scratch.best.resize(ev.stored_len(), OUTSIDE);
+        nearest_cylinder(&scratch.segments, ev, Some(&base.best), &mut scratch.best);
         score_nodes(params, &scratch.best, ev, &mut scratch.terms)
     };
     let data = data + collision + stance;
@@ -1655,9 +1673,9 @@ mod tests {
                 segs[5] = Segment::new(Vec3::NAN, Vec3::X, 0.05, 0.17);
             }
             let mut dispatched = vec![OUTSIDE; ev.stored_len()];
-            nearest_cylinder(&segs, &ev, &mut dispatched);
+            nearest_cylinder(&segs, &ev, None, &mut dispatched);
             let mut portable = vec![OUTSIDE; ev.stored_len()];
-            nearest_cylinder_portable(&segs, &ev, &mut portable);
+            nearest_cylinder_portable(&segs, &ev, None, &mut portable);
             // every node against every segment, no blocks skipped
             let scalar: Vec<f32> = (0..nodes.len())
                 .map(|k| {
@@ -2006,6 +2024,83 @@ mod tests {
             exact_seen > 100 && abandoned > 100,
             "{exact_seen} exact, {abandoned} abandoned"
         );
+    }
+
+    /// The cell-by-cell two-pass chamfer distance (the form `chamfer_distance`
+    /// had until session 11), as a reference.
+    fn chamfer_reference(occupied: &[f32], w: usize, h: usize) -> Vec<f32> {
+        const BIG: f32 = 1.0e6;
+        let mut d: Vec<f32> = occupied
+            .iter()
+            .map(|&z| if z > 0.0 { 0.0 } else { BIG })
+            .collect();
+        if w == 0 || h == 0 {
+            return d;
+        }
+        let (a, b) = (1.0f32, 1.4f32);
+        for y in 0..h {
+            for x in 0..w {
+                let i = y * w + x;
+                let mut v = d[i];
+                if x > 0 {
+                    v = v.min(d[i - 1] + a);
+                }
+                if y > 0 {
+                    v = v.min(d[i - w] + a);
+                    if x > 0 {
+                        v = v.min(d[i - w - 1] + b);
+                    }
+                    if x + 1 < w {
+                        v = v.min(d[i - w + 1] + b);
+                    }
+                }
+                d[i] = v;
+            }
+        }
+        for y in (0..h).rev() {
+            for x in (0..w).rev() {
+                let i = y * w + x;
+                let mut v = d[i];
+                if x + 1 < w {
+                    v = v.min(d[i + 1] + a);
+                }
+                if y + 1 < h {
+                    v = v.min(d[i + w] + a);
+                    if x + 1 < w {
+                        v = v.min(d[i + w + 1] + b);
+                    }
+                    if x > 0 {
+                        v = v.min(d[i + w - 1] + b);
+                    }
+                }
+                d[i] = v;
+            }
+        }
+        // No mask at all: no coverage information.
+        if d.iter().all(|&v| v >= BIG) {
+            d.iter_mut().for_each(|v| *v = 0.0);
+        }
+        d
+    }
+
+    #[test]
+    fn the_row_wise_chamfer_equals_the_cell_by_cell_one() {
+        let mut state = 5u32;
+        let mut next = || {
+            state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            state >> 8
+        };
+        for (w, h) in [(1, 1), (1, 7), (9, 1), (2, 2), (37, 23), (160, 120)] {
+            for density in [0, 1, 20, 500] {
+                let occupied: Vec<f32> = (0..w * h)
+                    .map(|_| if next() % 1000 < density { 2.5 } else { 0.0 })
+                    .collect();
+                let fast = chamfer_distance(&occupied, w, h);
+                let slow = chamfer_reference(&occupied, w, h);
+                let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&fast), bits(&slow), "{w}x{h}, density {density}");
+            }
+        }
     }
 
     #[test]
