@@ -94,6 +94,7 @@ fn set(p: &mut PipelineParams, name: &str, value: &str) -> Result<(), String> {
         "iterations" => t.iterations = u()?,
         "limb_particles" => t.limb_particles = u()?,
         "limb_iterations" => t.limb_iterations = u()?,
+        "stall_iterations" => t.stall_iterations = u()?,
         "refine_passes" => t.refine_passes = u()?,
         "prediction_starts" => t.prediction_starts = u()?,
         "polish_rounds" => t.polish_rounds = u()?,

@@ -153,6 +153,10 @@ pub struct TrackerParams {
     pub limb_particles: usize,
     /// Iterations of each limb's search in the prediction step.
     pub limb_iterations: usize,
+    /// The prediction step's swarms (trunk and limbs) stop after this many
+    /// iterations in a row without a lower best cost, before their
+    /// iteration budget; 0 (the default) runs every iteration.
+    pub stall_iterations: usize,
     /// Half-width of the initial spread of each angle around the prediction
     /// (degrees).
     pub angle_spread_deg: f32,
@@ -267,6 +271,7 @@ impl Default for TrackerParams {
             iterations: 12,
             limb_particles: 8,
             limb_iterations: 8,
+            stall_iterations: 0,
             angle_spread_deg: 12.0,
             translation_spread: 0.06,
             rotation_spread_deg: 8.0,
@@ -668,14 +673,22 @@ impl Tracker {
             .particles(params.init_particles)
             .iterations(params.init_iterations)
             .build()?;
-        let track_pso = PsoParams::default()
-            .particles(params.particles)
-            .iterations(params.iterations)
-            .build()?;
-        let limb_pso = PsoParams::default()
-            .particles(params.limb_particles)
-            .iterations(params.limb_iterations)
-            .build()?;
+        let stall = |p: PsoParams| match params.stall_iterations {
+            0 => p,
+            n => p.stall_iterations(n),
+        };
+        let track_pso = stall(
+            PsoParams::default()
+                .particles(params.particles)
+                .iterations(params.iterations),
+        )
+        .build()?;
+        let limb_pso = stall(
+            PsoParams::default()
+                .particles(params.limb_particles)
+                .iterations(params.limb_iterations),
+        )
+        .build()?;
         let margin = params.limit_margin_deg.to_radians();
         let limits = body.human().angle_limits();
         let mut angle_lo = [0.0f32; N_ANGLES];
