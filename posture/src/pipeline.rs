@@ -193,7 +193,8 @@ impl Pipeline {
         &self.intrinsics
     }
 
-    /// The last frame's foreground.
+    /// The last frame's foreground (`None` before the first frame and after
+    /// a frame whose foreground could not be extracted).
     #[must_use]
     pub fn last_foreground(&self) -> Option<&Foreground> {
         self.last_fg.as_ref()
@@ -209,7 +210,10 @@ impl Pipeline {
     /// Processes one depth frame.
     pub fn process(&mut self, depth: &DepthImage) -> Result<FrameOutput, Error> {
         let t0 = Instant::now();
-        let fg = self.foreground.extract(depth, self.floor.as_ref())?;
+        // The last frame's buffers, reused.
+        let mut fg = self.last_fg.take().unwrap_or_default();
+        self.foreground
+            .extract_into(depth, self.floor.as_ref(), &mut fg)?;
         let t1 = Instant::now();
         let silhouette = Silhouette::new(
             &self.intrinsics,
