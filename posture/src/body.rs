@@ -111,6 +111,9 @@ pub struct BodyModel {
     /// FK frame index of each fitted point: the 16 joints then the rib points.
     point_frames: Vec<usize>,
     links: Vec<Link>,
+    /// The links, farthest from the root first (see
+    /// [`BodyModel::coverage_order`]).
+    coverage_order: Vec<usize>,
     base: Mat3,
     /// Index of the first extremity point (hand tips, toes) in the points.
     first_extra: usize,
@@ -280,13 +283,36 @@ impl BodyModel {
                 kind,
             });
         }
-        BodyModel {
+        let mut body = BodyModel {
             model,
             point_frames,
             links,
+            coverage_order: Vec::new(),
             base: base_orientation(up),
             first_extra,
+        };
+        // The links by how many links from the centre hip their far end
+        // lies (breadth first over the links), deepest first: a hand or a
+        // foot before a forearm or a shank, the spine and pelvis last (ties
+        // by index).
+        let mut depth = vec![usize::MAX; body.point_count()];
+        depth[Joint::CenterHip.index()] = 0;
+        for _ in 0..body.links.len() {
+            for l in &body.links {
+                let (a, b) = (depth[l.from], depth[l.to]);
+                depth[l.to] = b.min(a.saturating_add(1));
+                depth[l.from] = a.min(b.saturating_add(1));
+            }
         }
+        let far = |l: &Link| depth[l.from].max(depth[l.to]);
+        let mut order: Vec<usize> = (0..body.links.len()).collect();
+        order.sort_by(|&a, &b| {
+            far(&body.links[b])
+                .cmp(&far(&body.links[a]))
+                .then(a.cmp(&b))
+        });
+        body.coverage_order = order;
+        body
     }
 
     fn zero_pose_points(model: &HumanModel, frames: &[usize]) -> Vec<Vec3> {
@@ -331,6 +357,17 @@ impl BodyModel {
     #[must_use]
     pub fn links(&self) -> &[Link] {
         &self.links
+    }
+
+    /// Indices into [`BodyModel::links`], the links whose far end lies the
+    /// most links away from the centre hip first (hands, then forearms and
+    /// feet, ..., the spine and pelvis last). The coverage term
+    /// sums its samples in this order: a pose that a search moved too far
+    /// shows it first at the extremities, and the evaluation can stop
+    /// sooner (see [`crate::fitness`]'s early abandoning).
+    #[must_use]
+    pub fn coverage_order(&self) -> &[usize] {
+        &self.coverage_order
     }
 
     /// Number of fitted points: the 16 joints, the rib points, then the
@@ -642,5 +679,27 @@ mod tests {
         }
         body.points_batch(&[], &[], &[], &mut scratch, &mut all);
         assert!(all.is_empty());
+    }
+
+    #[test]
+    fn the_coverage_order_takes_every_link_once_extremities_first() {
+        let body = BodyModel::new(Vec3::NEG_Y);
+        let order = body.coverage_order();
+        let mut sorted = order.to_vec();
+        sorted.sort_unstable();
+        assert_eq!(sorted, (0..body.links().len()).collect::<Vec<_>>());
+        let kind = |k: usize| body.links()[order[k]].kind;
+        assert!(matches!(kind(0), LinkKind::Hand) && matches!(kind(1), LinkKind::Hand));
+        let position = |k: LinkKind| (0..order.len()).position(|i| kind(i) == k).unwrap();
+        assert!(position(LinkKind::Forearm) < position(LinkKind::UpperArm));
+        assert!(position(LinkKind::Shank) < position(LinkKind::Thigh));
+        let n = order.len();
+        for k in [n - 3, n - 2, n - 1] {
+            assert!(
+                matches!(kind(k), LinkKind::Pelvis | LinkKind::Spine),
+                "{:?}",
+                kind(k)
+            );
+        }
     }
 }

@@ -984,9 +984,15 @@ pub(crate) fn cost_below(
         let coverage = if count == 0.0 { 0.0 } else { sum / count };
         stop.prior + (data + params.coverage_weight * coverage)
     };
-    let (sum, _) = coverage_sums(params, links, body_height, points, ev, |sum| {
-        stop.reached(total(sum))
-    });
+    let order = body.coverage_order();
+    let (sum, _) = coverage_sums(
+        params,
+        order.iter().filter_map(|&k| links.get(k)),
+        body_height,
+        points,
+        ev,
+        |sum| stop.reached(total(sum)),
+    );
     total(sum)
 }
 
@@ -1331,7 +1337,7 @@ impl PartialBase {
         let mut best = vec![OUTSIDE; ev.stored_len()];
         nearest_cylinder(&segs, ev, None, &mut best);
         let (coverage_sum, coverage_count) =
-            coverage_sums(params, &fixed, body_height, points, ev, |_| false);
+            coverage_sums(params, fixed.iter(), body_height, points, ev, |_| false);
         PartialBase {
             moving,
             best,
@@ -1408,7 +1414,7 @@ pub(crate) fn cost_partial_below(
         };
         stop.prior + (data + params.coverage_weight * coverage)
     };
-    let (sum, _) = coverage_sums(params, &base.moving, body_height, points, ev, |sum| {
+    let (sum, _) = coverage_sums(params, base.moving.iter(), body_height, points, ev, |sum| {
         stop.reached(total(sum))
     });
     total(sum)
@@ -1435,25 +1441,26 @@ fn literal_term(params: &FitnessParams, points: &[Vec3], ev: &Evidence) -> f32 {
     sum / ev.weight_sum
 }
 
-/// Sum and count of the coverage penalties of samples along `links` (the
-/// coverage term of ERRATA 16 is their mean). After each batch of samples,
-/// `stop` sees the running sum; when it returns true the sum so far is
-/// returned (the count stays that of all samples).
-fn coverage_sums(
+/// Sum and count of the coverage penalties of samples along `links`, in
+/// that order (the coverage term of ERRATA 16 is their mean). After each
+/// batch of samples, `stop` sees the running sum; when it returns true the
+/// sum so far is returned, with the count of the links' samples begun.
+fn coverage_sums<'a>(
     params: &FitnessParams,
-    links: &[Link],
+    links: impl Iterator<Item = &'a Link>,
     body_height: f32,
     points: &[Vec3],
     ev: &Evidence,
     mut stop: impl FnMut(f32) -> bool,
 ) -> (f32, usize) {
     let s = params.samples_per_link;
-    let count = links.len() * s;
+    let mut count = 0;
     let inv_scale = 1.0 / params.coverage_scale;
     let mut sum = 0.0f32;
     let mut lanes = SampleLanes::default();
     let mut n = 0;
     for l in links {
+        count += s;
         let a = points[l.from];
         let b = points[l.to];
         let rho = l.kind.radius_ratio() * body_height;
