@@ -331,7 +331,8 @@ impl Silhouette {
     /// radius) of `min(penalty * inv_scale, 4)`, each penalty equal to
     /// [`Silhouette::penalty`]'s bit for bit. The projection and the cell
     /// lookup run over all lanes at once (vectorised); the four cells of
-    /// each sample are then read one sample at a time.
+    /// each sample are then read with AVX2 gathers where the CPU has them
+    /// ([`Silhouette::inside_lanes_avx2`]), else one sample at a time.
     fn penalty_sum(&self, s: &SampleLanes, n: usize, inv_scale: f32) -> f32 {
         #[cfg(target_arch = "x86_64")]
         let gather = std::arch::is_x86_feature_detected!("avx2");
