@@ -869,6 +869,16 @@ impl Segment {
         self.surface_distance(g.x, g.y, g.z)
     }
 
+    /// Min-merges into `d` the distances of one block's nodes (coordinates
+    /// `xs`, `ys`, `zs`, [`BLOCK`] each) to this cylinder.
+    #[inline(always)]
+    fn merge_into(&self, xs: &[f32], ys: &[f32], zs: &[f32], d: &mut [f32; BLOCK]) {
+        for i in 0..BLOCK {
+            let e = self.surface_distance(xs[i], ys[i], zs[i]);
+            d[i] = if e < d[i] { e } else { d[i] };
+        }
+    }
+
     /// [`Segment::score_distance`] on plain components, written so that
     /// the node loop vectorises: comparisons rather than `f32::clamp` and
     /// `f32::min` (no NaN handling; node positions are checked finite).
@@ -962,39 +972,31 @@ pub(crate) fn cost_below(
     scratch: &mut Scratch,
     stop: Abandon,
 ) -> f32 {
-    let collision = collision_term(params, points, body_height);
-    let stance = stance_term(params, points, body_height, ev);
-    // (0 + collision) + stance: the total with the node term at 0.
-    let lb = stop.prior + (collision + stance);
-    if stop.reached(lb) {
-        return lb;
-    }
+    let (collision, stance) = match cheap_terms(params, points, body_height, ev, stop) {
+        Ok(terms) => terms,
+        Err(lb) => return lb,
+    };
     let data = match params.form {
         FitnessForm::Literal => literal_term(params, points, ev),
         FitnessForm::Axis | FitnessForm::Surface => {
             data_term(params, body.links(), body_height, points, ev, scratch)
         }
     };
-    let data = data + collision + stance;
-    if params.coverage_weight == 0.0 {
-        return stop.prior + data;
-    }
     let links = body.links();
-    let count = (links.len() * params.samples_per_link) as f32;
-    let total = |sum: f32| {
-        let coverage = if count == 0.0 { 0.0 } else { sum / count };
-        stop.prior + (data + params.coverage_weight * coverage)
-    };
-    let order = body.coverage_order();
-    let (sum, _) = coverage_sums(
+    let order = body.coverage_order().iter().filter_map(|&k| links.get(k));
+    let node_part = data + collision + stance;
+    let n = links.len();
+    with_coverage(
         params,
-        order.iter().filter_map(|&k| links.get(k)),
+        order,
+        n,
         body_height,
         points,
         ev,
-        |sum| stop.reached(total(sum)),
-    );
-    total(sum)
+        stop,
+        node_part,
+        (0.0, 0),
+    )
 }
 
 /// The self-collision term: how deep the arms reach into the trunk's core
@@ -1158,17 +1160,8 @@ unsafe fn nearest_cylinder_avx2(
         }
     }
     let load = |a: &[f32; 8]| _mm256_setr_ps(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7]);
-    let lanes = ev
-        .xs
-        .chunks_exact(BLOCK)
-        .zip(ev.ys.chunks_exact(BLOCK))
-        .zip(ev.zs.chunks_exact(BLOCK))
-        .zip(best.chunks_exact_mut(BLOCK));
-    for (k, (b, (((xs, ys), zs), best))) in ev.blocks.iter().zip(lanes).enumerate() {
-        let mut d = [OUTSIDE; BLOCK];
-        if let Some(from) = init.and_then(|v| v.get(k * BLOCK..(k + 1) * BLOCK)) {
-            d.copy_from_slice(from);
-        }
+    for (k, (b, (((xs, ys), zs), best))) in node_blocks(ev, best).enumerate() {
+        let mut d = block_start(init, k);
         let (blx, bly, blz) = (
             _mm256_set1_ps(b.lo.x),
             _mm256_set1_ps(b.lo.y),
@@ -1204,10 +1197,7 @@ unsafe fn nearest_cylinder_avx2(
                 let Some(s) = segs.get(g * 8 + k) else {
                     break;
                 };
-                for i in 0..BLOCK {
-                    let e = s.surface_distance(xs[i], ys[i], zs[i]);
-                    d[i] = if e < d[i] { e } else { d[i] };
-                }
+                s.merge_into(xs, ys, zs, &mut d);
             }
         }
         best.copy_from_slice(&d);
@@ -1221,30 +1211,51 @@ fn nearest_cylinder_portable(
     init: Option<&[f32]>,
     best: &mut [f32],
 ) {
-    let lanes = ev
-        .xs
-        .chunks_exact(BLOCK)
-        .zip(ev.ys.chunks_exact(BLOCK))
-        .zip(ev.zs.chunks_exact(BLOCK))
-        .zip(best.chunks_exact_mut(BLOCK));
-    for (k, (b, (((xs, ys), zs), best))) in ev.blocks.iter().zip(lanes).enumerate() {
-        let mut d = [OUTSIDE; BLOCK];
-        if let Some(from) = init.and_then(|v| v.get(k * BLOCK..(k + 1) * BLOCK)) {
-            d.copy_from_slice(from);
-        }
+    for (k, (b, (((xs, ys), zs), best))) in node_blocks(ev, best).enumerate() {
+        let mut d = block_start(init, k);
         for s in segs {
             // A node beyond the reach would score `OUTSIDE`, which the
             // minimum ignores: skipping the block changes nothing.
             if s.misses(b) {
                 continue;
             }
-            for i in 0..BLOCK {
-                let e = s.surface_distance(xs[i], ys[i], zs[i]);
-                d[i] = if e < d[i] { e } else { d[i] };
-            }
+            s.merge_into(xs, ys, zs, &mut d);
         }
         best.copy_from_slice(&d);
     }
+}
+
+/// The evidence's stored nodes block by block: each block's box, its
+/// coordinates and its entries of `best`.
+#[allow(clippy::type_complexity)]
+#[inline(always)]
+fn node_blocks<'a>(
+    ev: &'a Evidence,
+    best: &'a mut [f32],
+) -> impl Iterator<
+    Item = (
+        &'a Block,
+        (((&'a [f32], &'a [f32]), &'a [f32]), &'a mut [f32]),
+    ),
+> {
+    let lanes = ev
+        .xs
+        .chunks_exact(BLOCK)
+        .zip(ev.ys.chunks_exact(BLOCK))
+        .zip(ev.zs.chunks_exact(BLOCK))
+        .zip(best.chunks_exact_mut(BLOCK));
+    ev.blocks.iter().zip(lanes)
+}
+
+/// Block `k`'s distances to start the minimum from: `init`'s, else
+/// `OUTSIDE`.
+#[inline(always)]
+fn block_start(init: Option<&[f32]>, k: usize) -> [f32; BLOCK] {
+    let mut d = [OUTSIDE; BLOCK];
+    if let Some(from) = init.and_then(|v| v.get(k * BLOCK..(k + 1) * BLOCK)) {
+        d.copy_from_slice(from);
+    }
+    d
 }
 
 /// Eq. 22 over per-node distances, divided by the total weight (so the
@@ -1381,12 +1392,10 @@ pub(crate) fn cost_partial_below(
     base: &PartialBase,
     stop: Abandon,
 ) -> f32 {
-    let collision = collision_term(params, points, body_height);
-    let stance = stance_term(params, points, body_height, ev);
-    let lb = stop.prior + (collision + stance);
-    if stop.reached(lb) {
-        return lb;
-    }
+    let (collision, stance) = match cheap_terms(params, points, body_height, ev, stop) {
+        Ok(terms) => terms,
+        Err(lb) => return lb,
+    };
     let data = if ev.node_count() == 0 {
         0.0
     } else {
@@ -1402,20 +1411,70 @@ pub(crate) fn cost_partial_below(
         nearest_cylinder(&scratch.segments, ev, Some(&base.best), &mut scratch.best);
         score_nodes(params, &scratch.best, ev, &mut scratch.terms)
     };
-    let data = data + collision + stance;
-    if params.coverage_weight == 0.0 {
-        return stop.prior + data;
+    let node_part = data + collision + stance;
+    let fixed = (base.coverage_sum, base.coverage_count);
+    let (moving, n) = (base.moving.iter(), base.moving.len());
+    with_coverage(
+        params,
+        moving,
+        n,
+        body_height,
+        points,
+        ev,
+        stop,
+        node_part,
+        fixed,
+    )
+}
+
+/// The collision and stance terms of `points`, or, when they alone (the
+/// node term and the coverage at 0) reach `stop`'s limit, that lower bound.
+fn cheap_terms(
+    params: &FitnessParams,
+    points: &[Vec3],
+    body_height: f32,
+    ev: &Evidence,
+    stop: Abandon,
+) -> Result<(f32, f32), f32> {
+    let collision = collision_term(params, points, body_height);
+    let stance = stance_term(params, points, body_height, ev);
+    // (0 + collision) + stance: the total with the node term at 0.
+    let lb = stop.prior + (collision + stance);
+    if stop.reached(lb) {
+        Err(lb)
+    } else {
+        Ok((collision, stance))
     }
-    let count = base.coverage_count + base.moving.len() * params.samples_per_link;
+}
+
+/// `stop.prior + (node_part + coverage_weight * coverage)`, the coverage
+/// the mean penalty of the samples along `links` (`n_links` of them)
+/// together with `fixed` (a sum and a count of samples already scored), or
+/// the partial total once it reaches `stop`'s limit (see [`cost_below`]).
+fn with_coverage<'a>(
+    params: &FitnessParams,
+    links: impl Iterator<Item = &'a Link>,
+    n_links: usize,
+    body_height: f32,
+    points: &[Vec3],
+    ev: &Evidence,
+    stop: Abandon,
+    node_part: f32,
+    fixed: (f32, usize),
+) -> f32 {
+    if params.coverage_weight == 0.0 {
+        return stop.prior + node_part;
+    }
+    let count = fixed.1 + n_links * params.samples_per_link;
     let total = |sum: f32| {
         let coverage = if count == 0 {
             0.0
         } else {
-            (base.coverage_sum + sum) / count as f32
+            (fixed.0 + sum) / count as f32
         };
-        stop.prior + (data + params.coverage_weight * coverage)
+        stop.prior + (node_part + params.coverage_weight * coverage)
     };
-    let (sum, _) = coverage_sums(params, base.moving.iter(), body_height, points, ev, |sum| {
+    let (sum, _) = coverage_sums(params, links, body_height, points, ev, |sum| {
         stop.reached(total(sum))
     });
     total(sum)
