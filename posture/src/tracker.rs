@@ -464,6 +464,39 @@ impl MotionPrior {
     }
 }
 
+impl<'a> PoseProblem<'a> {
+    /// A problem over the entries `free` of `template` (the body's height
+    /// and base lengths in `size`), its buffers empty.
+    fn new(
+        body: &'a BodyModel,
+        ev: &'a Evidence,
+        fitness: &'a FitnessParams,
+        size: (f32, [f32; N_LENGTHS]),
+        template: [f32; FULL],
+        free: &'a [Vec<usize>],
+        bounds: Bounds,
+        partial: Option<PartialBase>,
+        prior: Option<MotionPrior>,
+    ) -> Self {
+        PoseProblem {
+            body,
+            ev,
+            fitness,
+            height: size.0,
+            base_lengths: size.1,
+            template,
+            free,
+            bounds,
+            scratch: Scratch::default(),
+            fk: Vec::new(),
+            points: vec![Vec3::ZERO; body.point_count()],
+            batch: BatchScratch::default(),
+            partial,
+            prior,
+        }
+    }
+}
+
 impl PoseProblem<'_> {
     fn eval(&mut self, x: &[f64]) -> f32 {
         self.eval_below(x, f32::INFINITY)
@@ -549,22 +582,17 @@ impl Problem for PoseProblem<'_> {
     }
 
     fn cost(&self, x: &[f64]) -> f64 {
-        let mut me = PoseProblem {
-            body: self.body,
-            ev: self.ev,
-            fitness: self.fitness,
-            height: self.height,
-            base_lengths: self.base_lengths,
-            template: self.template,
-            free: self.free,
-            bounds: self.bounds.clone(),
-            scratch: Scratch::default(),
-            fk: Vec::new(),
-            points: vec![Vec3::ZERO; self.body.point_count()],
-            batch: BatchScratch::default(),
-            partial: self.partial.clone(),
-            prior: self.prior.clone(),
-        };
+        let mut me = PoseProblem::new(
+            self.body,
+            self.ev,
+            self.fitness,
+            (self.height, self.base_lengths),
+            self.template,
+            self.free,
+            self.bounds.clone(),
+            self.partial.clone(),
+            self.prior.clone(),
+        );
         f64::from(me.eval(x))
     }
 
@@ -1216,22 +1244,17 @@ impl Tracker {
             })
             .unzip();
         let partial = limb.and_then(|li| self.limb_base(ev, start, li));
-        let mut problem = PoseProblem {
-            body: &self.body,
+        let mut problem = PoseProblem::new(
+            &self.body,
             ev,
-            fitness: &self.params.fitness,
-            height: self.height,
-            base_lengths: self.base_lengths,
-            template: *start,
-            free: &free,
-            bounds: Bounds::new(lo.clone(), hi.clone())?,
-            scratch: Scratch::default(),
-            fk: Vec::new(),
-            points: vec![Vec3::ZERO; self.body.point_count()],
-            batch: BatchScratch::default(),
+            &self.params.fitness,
+            (self.height, self.base_lengths),
+            *start,
+            &free,
+            Bounds::new(lo.clone(), hi.clone())?,
             partial,
-            prior: None,
-        };
+            None,
+        );
         let mut x: Vec<f64> = idx.iter().map(|&i| f64::from(start[i])).collect();
         let mut c = problem.eval(&x);
         let mut evaluations = 1;
@@ -1516,36 +1539,32 @@ impl Tracker {
             Stage::Limb(li) | Stage::WideLimb(li) => self.limb_base(ev, template, li),
             _ => None,
         };
-        let mut problem = PoseProblem {
-            body: &self.body,
+        // The root searches of the initial step and of the fresh searches
+        // (`Stage::Init`) have no prediction; their later stages, searched
+        // wider, have a weaker prior.
+        let prior = match (which, spread) {
+            (Stage::Body | Stage::Limb(_) | Stage::WideLimb(_), Some(s))
+                if self.params.motion_prior > 0.0 =>
+            {
+                Some(MotionPrior {
+                    centre: centre.clone(),
+                    inv_spread: s.iter().map(|v| 1.0 / v.max(1e-9)).collect(),
+                    weight: f64::from(self.params.motion_prior),
+                })
+            }
+            _ => None,
+        };
+        let mut problem = PoseProblem::new(
+            &self.body,
             ev,
-            fitness: &self.params.fitness,
-            height: self.height,
-            base_lengths: self.base_lengths,
-            template: *template,
+            &self.params.fitness,
+            (self.height, self.base_lengths),
+            *template,
             free,
             bounds,
-            scratch: Scratch::default(),
-            fk: Vec::new(),
-            points: vec![Vec3::ZERO; self.body.point_count()],
-            batch: BatchScratch::default(),
             partial,
-            // The root searches of the initial step and of the fresh
-            // searches (`Stage::Init`) have no prediction; their later
-            // stages, searched wider, have a weaker prior.
-            prior: match (which, spread) {
-                (Stage::Body | Stage::Limb(_) | Stage::WideLimb(_), Some(s))
-                    if self.params.motion_prior > 0.0 =>
-                {
-                    Some(MotionPrior {
-                        centre: centre.clone(),
-                        inv_spread: s.iter().map(|v| 1.0 / v.max(1e-9)).collect(),
-                        weight: f64::from(self.params.motion_prior),
-                    })
-                }
-                _ => None,
-            },
-        };
+            prior,
+        );
         let pso = match which {
             Stage::Init => &self.init_pso,
             Stage::Body => &self.track_pso,
