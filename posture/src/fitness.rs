@@ -378,9 +378,14 @@ impl Silhouette {
         }
         let mut gathered = None;
         #[cfg(target_arch = "x86_64")]
-        if gather && std::arch::is_x86_feature_detected!("avx2") {
+        // The gathers index the cells' floats with `i32`: grids beyond
+        // that (over a billion cells) read one sample at a time.
+        let indexable = self.cells.len() <= (i32::MAX / 2) as usize
+            && self.cells.len() == self.width * self.height;
+        if gather && indexable && std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU reported AVX2, which `inside_lanes_avx2`
-            // requires; `cell` holds cells of this grid (clamped above).
+            // requires; `cell` holds cells of this grid (clamped above),
+            // whose float indices fit in `i32` (checked just above).
             #[allow(unsafe_code)]
             let pen = unsafe { self.inside_lanes_avx2(&cell, &frac, &mpc, s) };
             gathered = Some(pen);
@@ -420,8 +425,9 @@ impl Silhouette {
     /// ignores them).
     ///
     /// # Safety
-    /// The CPU must support AVX2, and every `cell` must lie in the grid
-    /// (`0 <= i < width`, `0 <= j < height`).
+    /// The CPU must support AVX2, every `cell` must lie in the grid
+    /// (`0 <= i < width`, `0 <= j < height`), the grid must hold
+    /// `width * height` cells, and `2 * width * height` must fit in `i32`.
     #[cfg(target_arch = "x86_64")]
     #[allow(unsafe_code)]
     #[target_feature(enable = "avx2")]
