@@ -471,8 +471,9 @@ impl BodyModel {
     /// (eight poses per SIMD group, [`KinematicTree::fk_batch`]): pose `i`
     /// has the angles `angles[i]`, lengths `lengths[i]` and root `roots[i]`,
     /// and its fitted points go to `points[i * point_count ..]` (resized to
-    /// hold them all). The points agree with [`BodyModel::points`] within
-    /// the FK paths' 1e-5 m (tested).
+    /// hold them all). The points equal [`BodyModel::points`]' bit for bit
+    /// (tested): the swarms' costs and the other evaluations of the
+    /// tracker, which use `points`, agree.
     ///
     /// [`KinematicTree::fk_batch`]: dh_skeleton::KinematicTree::fk_batch
     pub fn points_batch(
@@ -658,7 +659,11 @@ mod tests {
         for i in 0..n {
             body.points(&angles[i], &lengths[i], &roots[i], &mut fk, &mut one);
             for (a, b) in all[i * per..(i + 1) * per].iter().zip(&one) {
-                assert!((*a - *b).length() < 1e-5, "pose {i}: {a} against {b}");
+                assert_eq!(
+                    a.to_array().map(f32::to_bits),
+                    b.to_array().map(f32::to_bits),
+                    "pose {i}: {a} against {b}"
+                );
             }
         }
         // A non-finite pose gets NaN points, the others theirs.

@@ -940,11 +940,13 @@ pub fn cost(
 /// When a cost evaluation may stop early (early abandoning, as in
 /// nearest-neighbour search over sums of non-negative terms: Rakthanmanon
 /// et al., *Searching and mining trillions of time series subsequences
-/// under dynamic time warping*, KDD 2012). The caller adds `prior` to the
-/// cost and needs the total exactly only when it is below `limit`.
+/// under dynamic time warping*, KDD 2012). The evaluation returns
+/// `prior + cost`, needed exactly only when below `limit`.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Abandon {
+    /// Added to the cost first (the tracker's motion prior).
     pub prior: f32,
+    /// The total is needed exactly only below this (`+inf`: always).
     pub limit: f32,
 }
 
@@ -1117,10 +1119,11 @@ fn nearest_cylinder(segs: &[Segment], ev: &Evidence, init: Option<&[f32]>, best:
 /// [`nearest_cylinder_portable`] compiled for AVX2: eight nodes per
 /// instruction instead of four. Only plain multiplies, adds and square
 /// roots (no fused multiply-add), so its results equal the portable
-/// build's bit for bit. It also tests each block against eight cylinders'
-/// reaches at once (the portable loop tests them one at a time, with a
-/// branch each), then visits the cylinders that may touch the block in the
-/// same order: the minima, and so the results, are the same.
+/// build's bit for bit. With 8 to 32 cylinders it also tests each block
+/// against eight cylinders' reaches at once (the portable loop tests them
+/// one at a time, with a branch each), then visits the cylinders that may
+/// touch the block in the same order: the minima, and so the results, are
+/// the same. Fewer or more cylinders take the portable loop.
 ///
 /// # Safety
 /// The CPU must support AVX2.
@@ -1480,6 +1483,10 @@ fn with_coverage<'a>(
         };
         stop.prior + (node_part + params.coverage_weight * coverage)
     };
+    // The node term with the fixed links' coverage alone may be enough.
+    if stop.reached(total(0.0)) {
+        return total(0.0);
+    }
     let (sum, _) = coverage_sums(params, links, body_height, points, ev, |sum| {
         stop.reached(total(sum))
     });

@@ -194,7 +194,7 @@ impl Pipeline {
     }
 
     /// The last frame's foreground (`None` before the first frame and after
-    /// a frame whose foreground could not be extracted).
+    /// a frame whose processing failed).
     #[must_use]
     pub fn last_foreground(&self) -> Option<&Foreground> {
         self.last_fg.as_ref()

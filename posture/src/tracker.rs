@@ -596,13 +596,6 @@ impl Problem for PoseProblem<'_> {
         f64::from(me.eval(x))
     }
 
-    fn cost_batch(&mut self, positions: &[f64], costs: &mut [f64]) {
-        let d = self.free.len();
-        for (x, c) in positions.chunks_exact(d).zip(costs.iter_mut()) {
-            *c = f64::from(self.eval(x));
-        }
-    }
-
     fn cost_batch_below(&mut self, positions: &[f64], limits: &[f64], costs: &mut [f64]) {
         let d = self.free.len();
         // The whole swarm's forward kinematics at once (the batched FK).

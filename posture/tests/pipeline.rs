@@ -349,6 +349,10 @@ fn a_person_walking_away_is_turned_about() {
         mean < kept,
         "turned {mean} m on average, not turned {kept} m"
     );
+    assert!(
+        kept > 0.2,
+        "the fit facing the camera should be wrong: {kept} m"
+    );
 }
 
 /// Mean over frames 30.. of the bundled walk of how far the fitted lower
