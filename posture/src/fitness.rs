@@ -334,11 +334,8 @@ impl Silhouette {
     /// each sample are then read with AVX2 gathers where the CPU has them
     /// ([`Silhouette::inside_lanes_avx2`]), else one sample at a time.
     fn penalty_sum(&self, s: &SampleLanes, n: usize, inv_scale: f32) -> f32 {
-        #[cfg(target_arch = "x86_64")]
-        let gather = std::arch::is_x86_feature_detected!("avx2");
-        #[cfg(not(target_arch = "x86_64"))]
-        let gather = false;
-        self.penalty_sum_with(s, n, inv_scale, gather)
+        // (`penalty_sum_with` checks for AVX2 itself.)
+        self.penalty_sum_with(s, n, inv_scale, true)
     }
 
     /// [`Silhouette::penalty_sum`], with the AVX2 gathers when `gather` and
