@@ -632,6 +632,8 @@ pub struct Evidence {
     ys: Vec<f32>,
     zs: Vec<f32>,
     weights: Vec<f32>,
+    /// `weights` padded with zeros to whole blocks.
+    block_weights: Vec<f32>,
     pos: Vec<u32>,
     blocks: Vec<Block>,
     weight_sum: f32,
@@ -683,12 +685,14 @@ impl Evidence {
             v
         };
         let weights = gather(&|i| weight(degrees[i]), None);
+        let block_weights = gather(&|i| weight(degrees[i]), Some(0.0));
         let weight_sum = degrees.iter().map(|&k| weight(k)).sum::<f32>().max(1e-6);
         Ok(Evidence {
             xs: gather(&|i| nodes[i].x, Some(FAR)),
             ys: gather(&|i| nodes[i].y, Some(FAR)),
             zs: gather(&|i| nodes[i].z, Some(FAR)),
             weights,
+            block_weights,
             pos,
             blocks,
             weight_sum,
@@ -806,8 +810,6 @@ fn spatial_order(nodes: &[Vec3], idx: &mut [u32], blocks: &mut Vec<Block>) {
 pub struct Scratch {
     best: Vec<f32>,
     segments: Vec<Segment>,
-    /// Weighted node scores, in the evidence's stored order.
-    terms: Vec<f32>,
 }
 
 /// exp(-x) for x >= 0 by (1 - x/256)^256: vectorisable, absolute error below
@@ -815,6 +817,20 @@ pub struct Scratch {
 #[inline]
 fn exp_neg(x: f32) -> f32 {
     let mut y = (1.0 - x.min(200.0) * (1.0 / 256.0)).max(0.0);
+    for _ in 0..8 {
+        y *= y;
+    }
+    y
+}
+
+/// [`exp_neg`] by comparisons instead of `f32::min` and `f32::max` (their
+/// NaN rule costs the vector loops): the same value for every `x` but NaN.
+#[inline(always)]
+#[allow(clippy::manual_clamp)]
+fn exp_neg_ordered(x: f32) -> f32 {
+    let x = if x < 200.0 { x } else { 200.0 };
+    let y = 1.0 - x * (1.0 / 256.0);
+    let mut y = if y > 0.0 { y } else { 0.0 };
     for _ in 0..8 {
         y *= y;
     }
@@ -1264,33 +1280,87 @@ fn block_start(init: Option<&[f32]>, k: usize) -> [f32; BLOCK] {
     d
 }
 
-/// Eq. 22 over per-node distances, divided by the total weight (so the
-/// value does not depend on the node count).
-fn score_nodes(params: &FitnessParams, best: &[f32], ev: &Evidence, terms: &mut Vec<f32>) -> f32 {
-    let inv_two_sigma2 = 1.0 / (2.0 * params.sigma * params.sigma);
-    terms.clear();
-    terms.extend(best.iter().zip(&ev.weights).map(|(e, w)| {
-        let d = if *e < OUTSIDE {
-            1.0 - exp_neg(e * e * inv_two_sigma2)
-        } else {
-            params.tau
-        };
-        w * d
-    }));
-    // Summed in the order the nodes were given, so that the cost does not
-    // depend on how they are stored: node i into accumulator i mod 8, then
-    // the accumulators in a fixed tree. Eight independent chains of
-    // additions instead of one (whose latency bounded the loop).
-    let mut acc = [0.0f32; 8];
-    let chunks = ev.pos.chunks_exact(8);
-    let rest = chunks.remainder();
-    for c in chunks {
-        for (a, &k) in acc.iter_mut().zip(c) {
-            *a += terms[k as usize];
-        }
+/// Eq. 22 over per-node distances (`best`, the evidence's stored nodes),
+/// divided by the total weight (so that the value does not depend on the
+/// node count).
+///
+/// Summed in the stored order, one accumulator per lane of a block (eight
+/// independent chains of additions, not one whose latency bounds the loop),
+/// then the accumulators in a fixed tree; the padding that fills the last
+/// block weighs 0 and adds exactly 0. The stored order depends only on the
+/// nodes given, so the cost does too.
+#[inline]
+fn score_nodes(params: &FitnessParams, best: &[f32], ev: &Evidence) -> f32 {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU reported AVX2, all that `score_nodes_avx2` needs.
+        #[allow(unsafe_code)]
+        return unsafe { score_nodes_avx2(params, best, ev) };
     }
-    for (a, &k) in acc.iter_mut().zip(rest) {
-        *a += terms[k as usize];
+    score_nodes_portable(params, best, ev)
+}
+
+/// [`score_nodes_portable`] on AVX2 vectors, one per block: the same
+/// operations in the same order (no fused multiply-add; `min` and `max`
+/// pick as its comparisons do for numbers, and no distance is NaN), so the
+/// same value bit for bit.
+///
+/// # Safety
+/// The CPU must support AVX2.
+#[cfg(target_arch = "x86_64")]
+#[allow(unsafe_code)]
+#[target_feature(enable = "avx2")]
+unsafe fn score_nodes_avx2(params: &FitnessParams, best: &[f32], ev: &Evidence) -> f32 {
+    use std::arch::x86_64::{
+        __m256, _mm256_add_ps, _mm256_blendv_ps, _mm256_cmp_ps, _mm256_loadu_ps, _mm256_max_ps,
+        _mm256_min_ps, _mm256_mul_ps, _mm256_set1_ps, _mm256_setzero_ps, _mm256_sub_ps, _CMP_LT_OQ,
+    };
+    let inv_two_sigma2 = _mm256_set1_ps(1.0 / (2.0 * params.sigma * params.sigma));
+    let tau = _mm256_set1_ps(params.tau);
+    let (one, zero) = (_mm256_set1_ps(1.0), _mm256_setzero_ps());
+    let (cap, step, outside) = (
+        _mm256_set1_ps(200.0),
+        _mm256_set1_ps(1.0 / 256.0),
+        _mm256_set1_ps(OUTSIDE),
+    );
+    let mut acc = zero;
+    for (e, w) in best
+        .chunks_exact(BLOCK)
+        .zip(ev.block_weights.chunks_exact(BLOCK))
+    {
+        // SAFETY: both chunks hold `BLOCK` = 8 floats.
+        let (e, w) = unsafe { (_mm256_loadu_ps(e.as_ptr()), _mm256_loadu_ps(w.as_ptr())) };
+        let x = _mm256_min_ps(_mm256_mul_ps(_mm256_mul_ps(e, e), inv_two_sigma2), cap);
+        let mut y = _mm256_max_ps(_mm256_sub_ps(one, _mm256_mul_ps(x, step)), zero);
+        for _ in 0..8 {
+            y = _mm256_mul_ps(y, y);
+        }
+        let inside = _mm256_sub_ps(one, y);
+        let d = _mm256_blendv_ps(tau, inside, _mm256_cmp_ps::<_CMP_LT_OQ>(e, outside));
+        acc = _mm256_add_ps(acc, _mm256_mul_ps(w, d));
+    }
+    // SAFETY: `__m256` is eight `f32` lanes, in order.
+    let acc = unsafe { std::mem::transmute::<__m256, [f32; BLOCK]>(acc) };
+    let sum = ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
+    sum / ev.weight_sum
+}
+
+#[inline(always)]
+fn score_nodes_portable(params: &FitnessParams, best: &[f32], ev: &Evidence) -> f32 {
+    let inv_two_sigma2 = 1.0 / (2.0 * params.sigma * params.sigma);
+    let tau = params.tau;
+    let mut acc = [0.0f32; BLOCK];
+    for (e, w) in best
+        .chunks_exact(BLOCK)
+        .zip(ev.block_weights.chunks_exact(BLOCK))
+    {
+        for i in 0..BLOCK {
+            // Both sides computed, then one chosen: a loop without branches
+            // (`OUTSIDE` squared stays finite in `f32`).
+            let inside = 1.0 - exp_neg_ordered(e[i] * e[i] * inv_two_sigma2);
+            let d = if e[i] < OUTSIDE { inside } else { tau };
+            acc[i] += w[i] * d;
+        }
     }
     let sum = ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
     sum / ev.weight_sum
@@ -1312,7 +1382,7 @@ fn data_term(
     fill_segments(params, links, body_height, points, &mut scratch.segments);
     scratch.best.resize(ev.stored_len(), OUTSIDE);
     nearest_cylinder(&scratch.segments, ev, None, &mut scratch.best);
-    score_nodes(params, &scratch.best, ev, &mut scratch.terms)
+    score_nodes(params, &scratch.best, ev)
 }
 
 /// The part of a pose's cost that a search over a few links leaves fixed:
@@ -1415,7 +1485,7 @@ pub(crate) fn cost_partial_below(
         debug_assert_eq!(base.best.len(), ev.stored_len(), "base from other evidence");
         scratch.best.resize(ev.stored_len(), OUTSIDE);
         nearest_cylinder(&scratch.segments, ev, Some(&base.best), &mut scratch.best);
-        score_nodes(params, &scratch.best, ev, &mut scratch.terms)
+        score_nodes(params, &scratch.best, ev)
     };
     let node_part = data + collision + stance;
     let fixed = (base.coverage_sum, base.coverage_count);
@@ -1771,6 +1841,54 @@ mod tests {
             assert!(portable.iter().any(|&d| d < OUTSIDE), "some node inside");
             assert!(portable[..n].contains(&OUTSIDE), "some node outside");
         }
+    }
+
+    #[test]
+    fn every_build_of_the_node_scores_agrees_bit_for_bit() {
+        // 203 nodes of mixed degrees: the last block is padded.
+        let mut state = 777u32;
+        let mut next = || {
+            state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (state >> 8) as f32 / (1u32 << 24) as f32
+        };
+        let nodes: Vec<Vec3> = (0..203)
+            .map(|_| Vec3::new(next(), next() * 2.0, 3.0 + next()))
+            .collect();
+        let degrees: Vec<usize> = (0..203).map(|i| 1 + i % 5).collect();
+        let ev = Evidence::new(&nodes, &degrees, NodeWeighting::InverseDegree, None).unwrap();
+        let params = FitnessParams::default();
+        let best: Vec<f32> = (0..ev.stored_len())
+            .map(|k| match k % 4 {
+                _ if k >= nodes.len() => OUTSIDE,
+                0 => OUTSIDE,
+                1 => 0.0,
+                _ => next() * 0.15,
+            })
+            .collect();
+        let fast = score_nodes(&params, &best, &ev);
+        let portable = score_nodes_portable(&params, &best, &ev);
+        assert_eq!(fast.to_bits(), portable.to_bits());
+        // eq. 22 in f64, node by node in input order
+        let two_sigma2 = 2.0 * f64::from(params.sigma).powi(2);
+        let mut sum = 0.0f64;
+        let mut weight = 0.0f64;
+        for i in 0..nodes.len() {
+            let k = ev.pos[i] as usize;
+            let e = f64::from(best[k]);
+            let d = if best[k] < OUTSIDE {
+                1.0 - (-e * e / two_sigma2).exp()
+            } else {
+                f64::from(params.tau)
+            };
+            let w = 1.0 / degrees[i] as f64;
+            sum += w * d;
+            weight += w;
+        }
+        // exp_neg's error is below 1.1e-3
+        assert!(
+            (f64::from(portable) - sum / weight).abs() < 2e-3,
+            "{portable}"
+        );
     }
 
     fn standing_points() -> Vec<Vec3> {
