@@ -329,19 +329,41 @@ impl Silhouette {
 
     /// The sum over the first `n` of `LANES` samples (`x`, `y`, `z`, body
     /// radius) of `min(penalty * inv_scale, 4)`, each penalty equal to
-    /// [`Silhouette::penalty`]'s bit for bit. The projection and the cell
-    /// lookup run over all lanes at once (vectorised); the four cells of
-    /// each sample are then read with AVX2 gathers where the CPU has them
-    /// ([`Silhouette::inside_lanes_avx2`]), else one sample at a time.
+    /// [`Silhouette::penalty`]'s bit for bit, added in lane order. Where the
+    /// CPU has AVX2 the lanes go through [`Silhouette::penalty_sum_avx2`]
+    /// together (the four cells of each sample read with gathers), else
+    /// through a loop over the lanes that reads the cells one sample at a
+    /// time.
     fn penalty_sum(&self, s: &SampleLanes, n: usize, inv_scale: f32) -> f32 {
-        // (`penalty_sum_with` checks for AVX2 itself.)
         self.penalty_sum_with(s, n, inv_scale, true)
     }
 
-    /// [`Silhouette::penalty_sum`], with the AVX2 gathers when `gather` and
-    /// the CPU has AVX2, else the cells read one sample at a time.
+    /// Whether [`Silhouette::penalty_sum_avx2`]'s gathers may index the
+    /// cells: their float indices must fit in `i32` (grids beyond that,
+    /// over a billion cells, take the other path).
+    fn gatherable(&self) -> bool {
+        self.projection.is_some()
+            && self.cells.len() <= (i32::MAX / 2) as usize
+            && self.cells.len() == self.width * self.height
+    }
+
+    /// [`Silhouette::penalty_sum`], by [`Silhouette::penalty_sum_avx2`]
+    /// when `gather` and the CPU has AVX2, else by the portable loop.
     #[inline(always)]
     fn penalty_sum_with(&self, s: &SampleLanes, n: usize, inv_scale: f32, gather: bool) -> f32 {
+        #[cfg(target_arch = "x86_64")]
+        if gather && self.gatherable() && std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU reported AVX2, and the grid is gatherable
+            // (checked just above): all that `penalty_sum_avx2` needs.
+            #[allow(unsafe_code)]
+            return unsafe { self.penalty_sum_avx2(s, n, inv_scale) };
+        }
+        self.penalty_sum_portable(s, n, inv_scale)
+    }
+
+    /// The portable loop of [`Silhouette::penalty_sum`].
+    #[inline(always)]
+    fn penalty_sum_portable(&self, s: &SampleLanes, n: usize, inv_scale: f32) -> f32 {
         let Some(k) = self.projection.as_ref() else {
             return 0.0;
         };
@@ -373,38 +395,11 @@ impl Silhouette {
             );
             mpc[i] = z * k.cell_size;
         }
-        let mut gathered = None;
-        #[cfg(target_arch = "x86_64")]
-        // The gathers index the cells' floats with `i32`: grids beyond
-        // that (over a billion cells) read one sample at a time.
-        let indexable = self.cells.len() <= (i32::MAX / 2) as usize
-            && self.cells.len() == self.width * self.height;
-        if gather && indexable && std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU reported AVX2, which `inside_lanes_avx2`
-            // requires; `cell` holds cells of this grid (clamped above),
-            // whose float indices fit in `i32` (checked just above).
-            #[allow(unsafe_code)]
-            let pen = unsafe { self.inside_lanes_avx2(&cell, &frac, &mpc, s) };
-            gathered = Some(pen);
-        }
         let mut sum = 0.0f32;
         for i in 0..n.min(LANES) {
             let pen = if inside[i] {
-                match &gathered {
-                    Some(pen) => pen[i],
-                    None => {
-                        let ((i0, j0), (fx, fy)) = (cell[i], frac[i]);
-                        self.inside_penalty(
-                            i0 as usize,
-                            j0 as usize,
-                            fx,
-                            fy,
-                            mpc[i],
-                            s.z[i],
-                            s.rho[i],
-                        )
-                    }
-                }
+                let ((i0, j0), (fx, fy)) = (cell[i], frac[i]);
+                self.inside_penalty(i0 as usize, j0 as usize, fx, fy, mpc[i], s.z[i], s.rho[i])
             } else {
                 self.penalty(Vec3::new(s.x[i], s.y[i], s.z[i]), s.rho[i])
             };
@@ -413,59 +408,112 @@ impl Silhouette {
         sum
     }
 
-    /// [`Silhouette::inside_penalty`] for all eight lanes at once, the four
-    /// cells of each sample read with AVX2 gathers; the same operations in
-    /// the same order (no fused multiply-add), so each lane's value equals
-    /// the scalar one bit for bit. A corner without depth adds `w * 0` to
-    /// the depth sum and nothing to its weight, as the scalar branch skips
-    /// it. Lanes outside the image get meaningless values (the caller
-    /// ignores them).
+    /// [`Silhouette::penalty_sum_portable`] on AVX2 vectors: the projection,
+    /// the cell lookup and [`Silhouette::inside_penalty`] for all eight
+    /// lanes at once, the four cells of each sample read with gathers. The
+    /// same operations in the same order (no fused multiply-add; `min` and
+    /// `max` pick as the portable code's do, NaN included), so each lane's
+    /// penalty equals the portable one bit for bit; the lanes are then added
+    /// in order. A corner without depth adds `w * 0` to the depth sum and
+    /// nothing to its weight, as the portable branch skips it. Lanes
+    /// outside the image take [`Silhouette::penalty`] one at a time; their
+    /// cells are clamped into the grid, so the gathers stay inside it.
     ///
     /// # Safety
-    /// The CPU must support AVX2, every `cell` must lie in the grid
-    /// (`0 <= i < width`, `0 <= j < height`), the grid must hold
-    /// `width * height` cells, and `2 * width * height` must fit in `i32`.
+    /// The CPU must support AVX2 and the grid must be
+    /// [gatherable](Silhouette::gatherable).
     #[cfg(target_arch = "x86_64")]
     #[allow(unsafe_code)]
     #[target_feature(enable = "avx2")]
-    unsafe fn inside_lanes_avx2(
-        &self,
-        cell: &[(i32, i32); LANES],
-        frac: &[(f32, f32); LANES],
-        mpc: &[f32; LANES],
-        s: &SampleLanes,
-    ) -> [f32; LANES] {
+    unsafe fn penalty_sum_avx2(&self, s: &SampleLanes, n: usize, inv_scale: f32) -> f32 {
         use std::arch::x86_64::{
-            __m256, __m256i, _mm256_add_epi32, _mm256_add_ps, _mm256_and_ps, _mm256_blendv_ps,
-            _mm256_cmp_ps, _mm256_div_ps, _mm256_i32gather_ps, _mm256_max_ps, _mm256_min_epi32,
-            _mm256_mul_ps, _mm256_mullo_epi32, _mm256_set1_epi32, _mm256_set1_ps,
-            _mm256_setr_epi32, _mm256_setr_ps, _mm256_setzero_ps, _mm256_sub_ps, _CMP_GT_OQ,
+            __m256, _mm256_add_epi32, _mm256_add_ps, _mm256_and_ps, _mm256_blendv_ps,
+            _mm256_cmp_ps, _mm256_cvtepi32_ps, _mm256_cvttps_epi32, _mm256_div_ps,
+            _mm256_i32gather_ps, _mm256_loadu_ps, _mm256_max_epi32, _mm256_max_ps,
+            _mm256_min_epi32, _mm256_min_ps, _mm256_movemask_ps, _mm256_mul_ps, _mm256_mullo_epi32,
+            _mm256_set1_epi32, _mm256_set1_ps, _mm256_setzero_ps, _mm256_setzero_si256,
+            _mm256_sub_ps, _CMP_GE_OQ, _CMP_GT_OQ, _CMP_LT_OQ,
         };
-        let ps = |a: [f32; LANES]| _mm256_setr_ps(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7]);
-        let epi =
-            |a: [i32; LANES]| _mm256_setr_epi32(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7]);
+        let Some(k) = self.projection.as_ref() else {
+            return 0.0;
+        };
+        // SAFETY: each array holds `LANES` = 8 floats.
+        let (x, y, z, rho) = unsafe {
+            (
+                _mm256_loadu_ps(s.x.as_ptr()),
+                _mm256_loadu_ps(s.y.as_ptr()),
+                _mm256_loadu_ps(s.z.as_ptr()),
+                _mm256_loadu_ps(s.rho.as_ptr()),
+            )
+        };
+        let zero = _mm256_setzero_ps();
+        let one = _mm256_set1_ps(1.0);
+        let half = _mm256_set1_ps(0.5);
+        // As the portable loop: `ok`, then `u`, `v` and whether inside.
+        let ok = _mm256_and_ps(
+            _mm256_cmp_ps::<_CMP_GT_OQ>(z, _mm256_set1_ps(0.05)),
+            _mm256_cmp_ps::<_CMP_LT_OQ>(z, _mm256_set1_ps(f32::INFINITY)),
+        );
+        let inv_z = _mm256_div_ps(one, _mm256_blendv_ps(one, z, ok));
+        let u = _mm256_add_ps(
+            _mm256_mul_ps(_mm256_mul_ps(_mm256_set1_ps(k.fx), x), inv_z),
+            _mm256_set1_ps(k.cx),
+        );
+        let v = _mm256_add_ps(
+            _mm256_mul_ps(_mm256_mul_ps(_mm256_set1_ps(k.fy), y), inv_z),
+            _mm256_set1_ps(k.cy),
+        );
+        let (w, h) = (self.width as f32, self.height as f32);
+        let inside = _mm256_and_ps(
+            _mm256_and_ps(
+                ok,
+                _mm256_and_ps(
+                    _mm256_cmp_ps::<_CMP_GE_OQ>(u, zero),
+                    _mm256_cmp_ps::<_CMP_GE_OQ>(v, zero),
+                ),
+            ),
+            _mm256_and_ps(
+                _mm256_cmp_ps::<_CMP_LT_OQ>(u, _mm256_set1_ps(w)),
+                _mm256_cmp_ps::<_CMP_LT_OQ>(v, _mm256_set1_ps(h)),
+            ),
+        );
+        // `(u - 0.5).max(0.0)`: `max_ps` returns its second operand, 0,
+        // for NaN, as `f32::max` does.
+        let cx = _mm256_max_ps(_mm256_sub_ps(u, half), zero);
+        let cy = _mm256_max_ps(_mm256_sub_ps(v, half), zero);
         // Both at least 0: the grid has a cell at least (see `new`).
         let last = |n: usize| i32::try_from(n.saturating_sub(1)).unwrap_or(i32::MAX);
         let (wmax, hmax) = (
             _mm256_set1_epi32(last(self.width)),
             _mm256_set1_epi32(last(self.height)),
         );
+        // Truncation as `as i32` inside the image; beyond it (or NaN) the
+        // conversion gives i32::MIN, clamped to 0: such lanes are not
+        // inside, and their cells only need to lie in the grid.
+        let zero_i = _mm256_setzero_si256();
+        let clamp = |c: __m256, max| {
+            _mm256_min_epi32(_mm256_max_epi32(_mm256_cvttps_epi32(c), zero_i), max)
+        };
+        let (i0, j0) = (clamp(cx, wmax), clamp(cy, hmax));
+        // `(x - i0).clamp(0.0, 1.0)`, for the lanes inside.
+        let unit = |c: __m256, i| {
+            _mm256_min_ps(
+                _mm256_max_ps(_mm256_sub_ps(c, _mm256_cvtepi32_ps(i)), zero),
+                one,
+            )
+        };
+        let (fx, fy) = (unit(cx, i0), unit(cy, j0));
+        let mpc = _mm256_mul_ps(z, _mm256_set1_ps(k.cell_size));
         let one_i = _mm256_set1_epi32(1);
-        let i0 = epi(std::array::from_fn(|k| cell[k].0));
-        let j0 = epi(std::array::from_fn(|k| cell[k].1));
         let i1 = _mm256_min_epi32(_mm256_add_epi32(i0, one_i), wmax);
         let j1 = _mm256_min_epi32(_mm256_add_epi32(j0, one_i), hmax);
-        let fx = ps(std::array::from_fn(|k| frac[k].0));
-        let fy = ps(std::array::from_fn(|k| frac[k].1));
-        let one = _mm256_set1_ps(1.0);
         let (gx, gy) = (_mm256_sub_ps(one, fx), _mm256_sub_ps(one, fy));
-        let w = i32::try_from(self.width).unwrap_or(i32::MAX);
-        let row = |j: __m256i| _mm256_mullo_epi32(j, _mm256_set1_epi32(w));
+        let width = i32::try_from(self.width).unwrap_or(i32::MAX);
+        let row = |j| _mm256_mullo_epi32(j, _mm256_set1_epi32(width));
         let (r0, r1) = (row(j0), row(j1));
         let base = self.cells.as_ptr().cast::<f32>();
-        let zero = _mm256_setzero_ps();
         let mut d = zero;
-        let mut z = zero;
+        let mut depth_sum = zero;
         let mut zw = zero;
         for (idx, weight) in [
             (_mm256_add_epi32(r0, i0), _mm256_mul_ps(gx, gy)),
@@ -475,9 +523,9 @@ impl Silhouette {
         ] {
             // Cell k's distance is float 2k of the grid, its depth 2k + 1.
             let at = _mm256_add_epi32(idx, idx);
-            // SAFETY: 0 <= i <= width - 1 and 0 <= j <= height - 1 (the
-            // caller's cells, and i1, j1 clamped to the last), so
-            // 2 (j width + i) + 1 < 2 width height = the floats of `cells`.
+            // SAFETY: 0 <= i <= width - 1 and 0 <= j <= height - 1 (all
+            // clamped above), so 2 (j width + i) + 1 < 2 width height, the
+            // floats of `cells`, which fit in i32 (gatherable).
             let (cd, cz): (__m256, __m256) = unsafe {
                 (
                     _mm256_i32gather_ps::<4>(base, at),
@@ -486,22 +534,35 @@ impl Silhouette {
             };
             d = _mm256_add_ps(d, _mm256_mul_ps(weight, cd));
             let has = _mm256_cmp_ps::<_CMP_GT_OQ>(cz, zero);
-            z = _mm256_add_ps(z, _mm256_and_ps(has, _mm256_mul_ps(weight, cz)));
+            depth_sum = _mm256_add_ps(depth_sum, _mm256_and_ps(has, _mm256_mul_ps(weight, cz)));
             zw = _mm256_add_ps(zw, _mm256_and_ps(has, weight));
         }
         let seen = _mm256_cmp_ps::<_CMP_GT_OQ>(zw, zero);
-        let depth = _mm256_blendv_ps(zero, _mm256_div_ps(z, zw), seen);
-        let outside = _mm256_mul_ps(d, ps(*mpc));
-        let gap = _mm256_sub_ps(_mm256_add_ps(depth, ps(s.rho)), ps(s.z));
+        let depth = _mm256_blendv_ps(zero, _mm256_div_ps(depth_sum, zw), seen);
+        let outside = _mm256_mul_ps(d, mpc);
+        let gap = _mm256_sub_ps(_mm256_add_ps(depth, rho), z);
         let pen = _mm256_add_ps(
             outside,
-            _mm256_mul_ps(
-                _mm256_mul_ps(zw, _mm256_max_ps(gap, zero)),
-                _mm256_set1_ps(0.5),
-            ),
+            _mm256_mul_ps(_mm256_mul_ps(zw, _mm256_max_ps(gap, zero)), half),
+        );
+        // `(pen * inv_scale).min(4.0)`: `min_ps` returns 4 for NaN, as
+        // `f32::min` does.
+        let capped = _mm256_min_ps(
+            _mm256_mul_ps(pen, _mm256_set1_ps(inv_scale)),
+            _mm256_set1_ps(4.0),
         );
         // SAFETY: `__m256` is eight `f32` lanes, in order.
-        unsafe { std::mem::transmute::<__m256, [f32; LANES]>(pen) }
+        let capped = unsafe { std::mem::transmute::<__m256, [f32; LANES]>(capped) };
+        let inside = _mm256_movemask_ps(inside);
+        let mut sum = 0.0f32;
+        for (i, &c) in capped.iter().enumerate().take(n.min(LANES)) {
+            sum += if inside & (1 << i) != 0 {
+                c
+            } else {
+                (self.penalty(Vec3::new(s.x[i], s.y[i], s.z[i]), s.rho[i]) * inv_scale).min(4.0)
+            };
+        }
+        sum
     }
 }
 
