@@ -1103,33 +1103,143 @@ fn collision_term(params: &FitnessParams, points: &[Vec3], body_height: f32) -> 
         return 0.0;
     }
     let j = |x: Joint| points[x.index()];
-    let from_segment = |p: Vec3, a: Vec3, b: Vec3| {
-        let ab = b - a;
-        let t = ((p - a).dot(ab) / ab.length_squared().max(1e-12)).clamp(0.0, 1.0);
-        p.distance(a + ab * t)
-    };
-    let mut depth = 0.0;
     let core_top = j(Joint::CenterShoulder).lerp(j(Joint::CenterHip), 0.15);
     let core_bottom = j(Joint::CenterHip);
     let arm_clearance =
         (LinkKind::Spine.radius_ratio() + LinkKind::UpperArm.radius_ratio()) * body_height;
+    let leg_clearance = 1.2 * LinkKind::Thigh.radius_ratio() * body_height;
+    // Lanes 0-7: the arm samples against the core; lanes 8-15: the left
+    // leg's four samples against the right thigh, then the right shank.
+    let mut q = CollisionLanes::default();
+    let mut lane = 0;
     for (shoulder, elbow, wrist) in [
         (Joint::LeftShoulder, Joint::LeftElbow, Joint::LeftHand),
         (Joint::RightShoulder, Joint::RightElbow, Joint::RightHand),
     ] {
         let (s, e, w) = (j(shoulder), j(elbow), j(wrist));
         for p in [s.lerp(e, 0.75), e, e.lerp(w, 0.5), w] {
-            depth += (arm_clearance - from_segment(p, core_top, core_bottom)).max(0.0);
+            q.set(lane, p, core_top, core_bottom);
+            lane += 1;
         }
     }
-    let leg_clearance = 1.2 * LinkKind::Thigh.radius_ratio() * body_height;
     let (lh, lk, lf) = (j(Joint::LeftHip), j(Joint::LeftKnee), j(Joint::LeftFoot));
     let (rh, rk, rf) = (j(Joint::RightHip), j(Joint::RightKnee), j(Joint::RightFoot));
-    for p in [lh.lerp(lk, 0.5), lk, lk.lerp(lf, 0.5), lf] {
-        let d = from_segment(p, rh, rk).min(from_segment(p, rk, rf));
-        depth += (leg_clearance - d).max(0.0);
+    for (i, p) in [lh.lerp(lk, 0.5), lk, lk.lerp(lf, 0.5), lf]
+        .into_iter()
+        .enumerate()
+    {
+        q.set(8 + i, p, rh, rk);
+        q.set(12 + i, p, rk, rf);
+    }
+    let d = q.distances();
+    let mut depth = 0.0;
+    for &di in &d[..8] {
+        depth += (arm_clearance - di).max(0.0);
+    }
+    for i in 8..12 {
+        depth += (leg_clearance - d[i].min(d[i + 4])).max(0.0);
     }
     params.collision_weight * depth / params.coverage_scale
+}
+
+/// The sixteen point-to-segment distances of [`collision_term`], one lane
+/// each: point `p`, segment `a`–`b`, one array per coordinate.
+#[derive(Debug, Clone, Copy, Default)]
+struct CollisionLanes {
+    p: [[f32; 16]; 3],
+    a: [[f32; 16]; 3],
+    b: [[f32; 16]; 3],
+}
+
+impl CollisionLanes {
+    #[inline(always)]
+    fn set(&mut self, lane: usize, p: Vec3, a: Vec3, b: Vec3) {
+        for (k, (pk, (ak, bk))) in p
+            .to_array()
+            .into_iter()
+            .zip(a.to_array().into_iter().zip(b.to_array()))
+            .enumerate()
+        {
+            self.p[k][lane] = pk;
+            self.a[k][lane] = ak;
+            self.b[k][lane] = bk;
+        }
+    }
+
+    /// Each lane's distance from its point to its segment: with `ab = b -
+    /// a`, `t = ((p - a) . ab / max(|ab|^2, 1e-12))` clamped to 0..1, then
+    /// `|p - (a + ab t)|`, as glam computes it (the same operations in the
+    /// same order), by AVX2 where the CPU has it.
+    #[inline(always)]
+    fn distances(&self) -> [f32; 16] {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU reported AVX2, all that the function needs.
+            #[allow(unsafe_code)]
+            return unsafe { self.distances_avx2() };
+        }
+        self.distances_portable()
+    }
+
+    #[inline(always)]
+    fn distances_portable(&self) -> [f32; 16] {
+        std::array::from_fn(|i| {
+            let v = |c: &[[f32; 16]; 3]| Vec3::new(c[0][i], c[1][i], c[2][i]);
+            let (p, a, b) = (v(&self.p), v(&self.a), v(&self.b));
+            let ab = b - a;
+            let t = ((p - a).dot(ab) / ab.length_squared().max(1e-12)).clamp(0.0, 1.0);
+            p.distance(a + ab * t)
+        })
+    }
+
+    /// [`CollisionLanes::distances_portable`] on AVX2 vectors, bit for bit:
+    /// no fused multiply-add; `max` returns its second operand (1e-12) for
+    /// NaN as `f32::max` does, and the clamp, by comparisons, keeps NaN as
+    /// `f32::clamp` does.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[allow(unsafe_code)]
+    #[target_feature(enable = "avx2")]
+    unsafe fn distances_avx2(&self) -> [f32; 16] {
+        use std::arch::x86_64::{
+            __m256, _mm256_add_ps, _mm256_blendv_ps, _mm256_cmp_ps, _mm256_div_ps, _mm256_loadu_ps,
+            _mm256_max_ps, _mm256_mul_ps, _mm256_set1_ps, _mm256_setzero_ps, _mm256_sqrt_ps,
+            _mm256_sub_ps, _CMP_GT_OQ, _CMP_LT_OQ,
+        };
+        let mut out = [0.0f32; 16];
+        for half in 0..2 {
+            let at = half * 8;
+            // SAFETY: each row holds 16 floats; `at + 8 <= 16`.
+            let load =
+                |c: &[[f32; 16]; 3], k: usize| unsafe { _mm256_loadu_ps(c[k][at..].as_ptr()) };
+            let dot = |x: [__m256; 3], y: [__m256; 3]| {
+                _mm256_add_ps(
+                    _mm256_add_ps(_mm256_mul_ps(x[0], y[0]), _mm256_mul_ps(x[1], y[1])),
+                    _mm256_mul_ps(x[2], y[2]),
+                )
+            };
+            let p: [__m256; 3] = std::array::from_fn(|k| load(&self.p, k));
+            let a: [__m256; 3] = std::array::from_fn(|k| load(&self.a, k));
+            let b: [__m256; 3] = std::array::from_fn(|k| load(&self.b, k));
+            let ab: [__m256; 3] = std::array::from_fn(|k| _mm256_sub_ps(b[k], a[k]));
+            let pa: [__m256; 3] = std::array::from_fn(|k| _mm256_sub_ps(p[k], a[k]));
+            let den = _mm256_max_ps(dot(ab, ab), _mm256_set1_ps(1e-12));
+            let t = _mm256_div_ps(dot(pa, ab), den);
+            let (zero, one) = (_mm256_setzero_ps(), _mm256_set1_ps(1.0));
+            let t = _mm256_blendv_ps(t, zero, _mm256_cmp_ps::<_CMP_LT_OQ>(t, zero));
+            let t = _mm256_blendv_ps(t, one, _mm256_cmp_ps::<_CMP_GT_OQ>(t, one));
+            let d: [__m256; 3] = std::array::from_fn(|k| {
+                _mm256_sub_ps(p[k], _mm256_add_ps(a[k], _mm256_mul_ps(ab[k], t)))
+            });
+            let dist = _mm256_sqrt_ps(dot(d, d));
+            // SAFETY: `__m256` is eight `f32` lanes, in order.
+            let lanes = unsafe { std::mem::transmute::<__m256, [f32; 8]>(dist) };
+            out[at..at + 8].copy_from_slice(&lanes);
+        }
+        out
+    }
 }
 
 /// The stance term (see the module docs): how far the lower ankle is from
@@ -2024,6 +2134,47 @@ mod tests {
         }
         .validate()
         .is_err());
+    }
+
+    #[test]
+    fn every_build_of_the_collision_distances_agrees_bit_for_bit() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(11);
+        let mut v = |r: &mut rand_pcg::Pcg64Mcg| {
+            Vec3::new(
+                r.random_range(-1.0..1.0),
+                r.random_range(-1.0..1.0),
+                r.random_range(2.0..4.0),
+            )
+        };
+        for round in 0..100 {
+            let mut q = CollisionLanes::default();
+            for lane in 0..16 {
+                let (p, a) = (v(&mut rng), v(&mut rng));
+                // Now and then a segment of length 0, or a NaN point.
+                let b = match (round + lane) % 9 {
+                    0 => a,
+                    1 => Vec3::NAN,
+                    _ => v(&mut rng),
+                };
+                q.set(lane, p, a, b);
+            }
+            let bits = |d: [f32; 16]| d.map(f32::to_bits);
+            assert_eq!(
+                bits(q.distances()),
+                bits(q.distances_portable()),
+                "round {round}"
+            );
+        }
+        // the hand-checked case: (1, 1, 0) from the segment (0, 0, 0)-(2, 0, 0)
+        let mut q = CollisionLanes::default();
+        q.set(
+            0,
+            Vec3::new(1.0, 1.0, 0.0),
+            Vec3::ZERO,
+            Vec3::new(2.0, 0.0, 0.0),
+        );
+        assert_eq!(q.distances()[0], 1.0);
     }
 
     #[test]
