@@ -2140,7 +2140,7 @@ mod tests {
     fn every_build_of_the_collision_distances_agrees_bit_for_bit() {
         use rand::{Rng, SeedableRng};
         let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(11);
-        let mut v = |r: &mut rand_pcg::Pcg64Mcg| {
+        let v = |r: &mut rand_pcg::Pcg64Mcg| {
             Vec3::new(
                 r.random_range(-1.0..1.0),
                 r.random_range(-1.0..1.0),
