@@ -1770,14 +1770,21 @@ fn coverage_sums<'a>(
     let mut sum = 0.0f32;
     let mut lanes = SampleLanes::default();
     let mut n = 0;
+    // The samples' places along a link, once (a valid `samples_per_link`
+    // is at most 16; unvalidated larger counts get theirs one at a time).
+    let place = |k: usize| (k as f32 + 0.5) / s as f32;
+    let mut places = [0.0f32; 16];
+    for (k, t) in places.iter_mut().enumerate() {
+        *t = place(k);
+    }
     for l in links {
         count += s;
         let a = points[l.from];
-        let b = points[l.to];
+        let ab = points[l.to] - a;
         let rho = l.kind.radius_ratio() * body_height;
         for k in 0..s {
-            let t = (k as f32 + 0.5) / s as f32;
-            let p = a + (b - a) * t;
+            let t = places.get(k).copied().unwrap_or_else(|| place(k));
+            let p = a + ab * t;
             (lanes.x[n], lanes.y[n], lanes.z[n], lanes.rho[n]) = (p.x, p.y, p.z, rho);
             n += 1;
             if n == LANES {
