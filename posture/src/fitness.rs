@@ -870,7 +870,7 @@ fn spatial_order(nodes: &[Vec3], idx: &mut [u32], blocks: &mut Vec<Block>) {
 #[derive(Debug, Clone, Default)]
 pub struct Scratch {
     best: Vec<f32>,
-    segments: Vec<Segment>,
+    segments: Segments,
 }
 
 /// exp(-x) for x >= 0 by (1 - x/256)^256: vectorisable, absolute error below
@@ -986,6 +986,101 @@ impl Segment {
         } else {
             OUTSIDE
         }
+    }
+}
+
+/// Up to eight [`Segment`]s side by side, one array per field and axis
+/// (structure of arrays): the node loop tests a block against all eight
+/// reach boxes at once, and the AVX2 build fills a group in a few vector
+/// operations. Unused entries are empty boxes that every block misses.
+#[derive(Debug, Clone, Copy)]
+struct SegmentGroup {
+    a: [[f32; 8]; 3],
+    ab: [[f32; 8]; 3],
+    inv_len2: [f32; 8],
+    rho: [f32; 8],
+    reach2: [f32; 8],
+    lo: [[f32; 8]; 3],
+    hi: [[f32; 8]; 3],
+}
+
+impl SegmentGroup {
+    const EMPTY: SegmentGroup = SegmentGroup {
+        a: [[0.0; 8]; 3],
+        ab: [[0.0; 8]; 3],
+        inv_len2: [0.0; 8],
+        rho: [0.0; 8],
+        reach2: [0.0; 8],
+        lo: [[f32::INFINITY; 8]; 3],
+        hi: [[f32::NEG_INFINITY; 8]; 3],
+    };
+
+    /// Entry `k` (below 8).
+    #[inline(always)]
+    fn get(&self, k: usize) -> Segment {
+        let v = |c: &[[f32; 8]; 3]| Vec3::new(c[0][k], c[1][k], c[2][k]);
+        Segment {
+            a: v(&self.a),
+            ab: v(&self.ab),
+            inv_len2: self.inv_len2[k],
+            rho: self.rho[k],
+            reach2: self.reach2[k],
+            lo: v(&self.lo),
+            hi: v(&self.hi),
+        }
+    }
+
+    /// Sets entry `k` (below 8).
+    #[inline(always)]
+    fn set(&mut self, k: usize, s: &Segment) {
+        for axis in 0..3 {
+            self.a[axis][k] = s.a[axis];
+            self.ab[axis][k] = s.ab[axis];
+            self.lo[axis][k] = s.lo[axis];
+            self.hi[axis][k] = s.hi[axis];
+        }
+        self.inv_len2[k] = s.inv_len2;
+        self.rho[k] = s.rho;
+        self.reach2[k] = s.reach2;
+    }
+}
+
+/// The segments of a pose's links for the node loop, in groups of eight.
+#[derive(Debug, Clone, Default)]
+struct Segments {
+    len: usize,
+    groups: Vec<SegmentGroup>,
+}
+
+impl Segments {
+    fn len(&self) -> usize {
+        self.len
+    }
+
+    fn clear(&mut self) {
+        self.len = 0;
+        self.groups.clear();
+    }
+
+    /// Segment `k` (below `len`).
+    #[inline(always)]
+    fn get(&self, k: usize) -> Segment {
+        self.groups[k / 8].get(k % 8)
+    }
+
+    fn push(&mut self, s: &Segment) {
+        if self.len % 8 == 0 {
+            self.groups.push(SegmentGroup::EMPTY);
+        }
+        let k = self.len % 8;
+        if let Some(g) = self.groups.last_mut() {
+            g.set(k, s);
+        }
+        self.len += 1;
+    }
+
+    fn iter(&self) -> impl Iterator<Item = Segment> + '_ {
+        (0..self.len).map(|k| self.get(k))
     }
 }
 
@@ -1260,23 +1355,127 @@ fn stance_term(params: &FitnessParams, points: &[Vec3], body_height: f32, ev: &E
     params.stance_weight * miss / params.coverage_scale
 }
 
+/// The [`Segment`]s of `links` for the node loop, into `out`.
+#[inline(always)]
 fn fill_segments(
     params: &FitnessParams,
     links: &[Link],
     body_height: f32,
     points: &[Vec3],
-    out: &mut Vec<Segment>,
+    out: &mut Segments,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU reported AVX2, all that the function needs.
+        #[allow(unsafe_code)]
+        unsafe {
+            fill_segments_avx2(params, links, body_height, points, out);
+        }
+        return;
+    }
+    fill_segments_portable(params, links, body_height, points, out);
+}
+
+/// A link's cylinder radius in the fitness form of `params`.
+#[inline(always)]
+fn link_radius(params: &FitnessParams, l: &Link, body_height: f32) -> f32 {
+    match params.form {
+        FitnessForm::Surface => l.kind.radius_ratio() * body_height,
+        _ => 0.0,
+    }
+}
+
+/// [`fill_segments`] one [`Segment::new`] at a time.
+fn fill_segments_portable(
+    params: &FitnessParams,
+    links: &[Link],
+    body_height: f32,
+    points: &[Vec3],
+    out: &mut Segments,
 ) {
     out.clear();
-    out.extend(links.iter().map(|l| {
+    for l in links {
         let a = points[l.from];
         let ab = points[l.to] - a;
-        let rho = match params.form {
-            FitnessForm::Surface => l.kind.radius_ratio() * body_height,
-            _ => 0.0,
-        };
-        Segment::new(a, ab, rho, rho + params.cutoff)
-    }));
+        let rho = link_radius(params, l, body_height);
+        out.push(&Segment::new(a, ab, rho, rho + params.cutoff));
+    }
+}
+
+/// [`fill_segments_portable`] eight links at a time on AVX2 vectors: the
+/// operations of [`Segment::new`] in its order (no fused multiply-add; the
+/// vector `min` and `max` pick as glam's comparisons do, and the length's
+/// floor as `f32::max` does, NaN included), so the same segments bit for
+/// bit.
+///
+/// # Safety
+/// The CPU must support AVX2.
+#[cfg(target_arch = "x86_64")]
+#[allow(unsafe_code)]
+#[target_feature(enable = "avx2")]
+unsafe fn fill_segments_avx2(
+    params: &FitnessParams,
+    links: &[Link],
+    body_height: f32,
+    points: &[Vec3],
+    out: &mut Segments,
+) {
+    use std::arch::x86_64::{
+        __m256, _mm256_add_ps, _mm256_div_ps, _mm256_loadu_ps, _mm256_max_ps, _mm256_min_ps,
+        _mm256_mul_ps, _mm256_set1_ps, _mm256_storeu_ps, _mm256_sub_ps,
+    };
+    // The groups are overwritten in place (no copies of whole groups).
+    out.groups
+        .resize(links.len().div_ceil(8), SegmentGroup::EMPTY);
+    out.len = links.len();
+    for (chunk, g) in links.chunks(8).zip(out.groups.iter_mut()) {
+        let mut a = [[0.0f32; 8]; 3];
+        let mut to = [[0.0f32; 8]; 3];
+        let mut rho = [0.0f32; 8];
+        for (k, l) in chunk.iter().enumerate() {
+            let (p, q) = (points[l.from], points[l.to]);
+            for axis in 0..3 {
+                a[axis][k] = p[axis];
+                to[axis][k] = q[axis];
+            }
+            rho[k] = link_radius(params, l, body_height);
+        }
+        // SAFETY (every load and store): each array holds 8 floats.
+        let ld = |v: &[f32; 8]| unsafe { _mm256_loadu_ps(v.as_ptr()) };
+        let st = |dst: &mut [f32; 8], v: __m256| unsafe { _mm256_storeu_ps(dst.as_mut_ptr(), v) };
+        let av: [__m256; 3] = std::array::from_fn(|k| ld(&a[k]));
+        let ab: [__m256; 3] = std::array::from_fn(|k| _mm256_sub_ps(ld(&to[k]), av[k]));
+        let rho_v = ld(&rho);
+        let reach = _mm256_add_ps(rho_v, _mm256_set1_ps(params.cutoff));
+        let len2 = _mm256_add_ps(
+            _mm256_add_ps(_mm256_mul_ps(ab[0], ab[0]), _mm256_mul_ps(ab[1], ab[1])),
+            _mm256_mul_ps(ab[2], ab[2]),
+        );
+        st(
+            &mut g.inv_len2,
+            _mm256_div_ps(
+                _mm256_set1_ps(1.0),
+                _mm256_max_ps(len2, _mm256_set1_ps(1e-12)),
+            ),
+        );
+        st(&mut g.rho, rho_v);
+        st(&mut g.reach2, _mm256_mul_ps(reach, reach));
+        let pad = _mm256_add_ps(
+            _mm256_mul_ps(reach, _mm256_set1_ps(1.0 + 1e-5)),
+            _mm256_set1_ps(1e-6),
+        );
+        for k in 0..3 {
+            let b = _mm256_add_ps(av[k], ab[k]);
+            st(&mut g.a[k], av[k]);
+            st(&mut g.ab[k], ab[k]);
+            st(&mut g.lo[k], _mm256_sub_ps(_mm256_min_ps(av[k], b), pad));
+            st(&mut g.hi[k], _mm256_add_ps(_mm256_max_ps(av[k], b), pad));
+        }
+        // The spare entries: empty boxes.
+        for k in chunk.len()..8 {
+            g.set(k, &SegmentGroup::EMPTY.get(k));
+        }
+    }
 }
 
 /// A node outside every cylinder.
@@ -1286,7 +1485,7 @@ const OUTSIDE: f32 = 1.0e9;
 /// (or axis) among `segs`, min-merged with `init` (the distances to other
 /// cylinders) when given; `OUTSIDE` where no cylinder holds it. `best` (and
 /// `init`) hold the evidence's stored nodes.
-fn nearest_cylinder(segs: &[Segment], ev: &Evidence, init: Option<&[f32]>, best: &mut [f32]) {
+fn nearest_cylinder(segs: &Segments, ev: &Evidence, init: Option<&[f32]>, best: &mut [f32]) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") {
         #[allow(unsafe_code)]
@@ -1303,11 +1502,12 @@ fn nearest_cylinder(segs: &[Segment], ev: &Evidence, init: Option<&[f32]>, best:
 /// [`nearest_cylinder_portable`] compiled for AVX2: eight nodes per
 /// instruction instead of four. Only plain multiplies, adds and square
 /// roots (no fused multiply-add), so its results equal the portable
-/// build's bit for bit. With 8 to 32 cylinders it also tests each block
-/// against eight cylinders' reaches at once (the portable loop tests them
-/// one at a time, with a branch each), then visits the cylinders that may
-/// touch the block in the same order: the minima, and so the results, are
-/// the same. Fewer or more cylinders take the portable loop.
+/// build's bit for bit. With eight cylinders or more it also tests each
+/// block against a group's eight reach boxes at once (the portable loop
+/// tests them one at a time, with a branch each), then visits the
+/// cylinders that may touch the block in the same order: the minima, and
+/// so the results, are the same. Fewer cylinders (a limb's) take the
+/// portable loop, faster for them.
 ///
 /// # Safety
 /// The CPU must support AVX2.
@@ -1315,44 +1515,21 @@ fn nearest_cylinder(segs: &[Segment], ev: &Evidence, init: Option<&[f32]>, best:
 #[allow(unsafe_code)]
 #[target_feature(enable = "avx2")]
 unsafe fn nearest_cylinder_avx2(
-    segs: &[Segment],
+    segs: &Segments,
     ev: &Evidence,
     init: Option<&[f32]>,
     best: &mut [f32],
 ) {
     use std::arch::x86_64::{
-        _mm256_cmp_ps, _mm256_movemask_ps, _mm256_or_ps, _mm256_set1_ps, _mm256_setr_ps,
+        _mm256_cmp_ps, _mm256_loadu_ps, _mm256_movemask_ps, _mm256_or_ps, _mm256_set1_ps,
         _CMP_GT_OQ, _CMP_LT_OQ,
     };
-    const MAX_GROUPS: usize = 4;
-    // A few cylinders (a limb's) are tested faster one at a time.
-    if segs.len() < 8 || segs.len() > MAX_GROUPS * 8 {
+    if segs.len() < 8 {
         nearest_cylinder_portable(segs, ev, init, best);
         return;
     }
-    // The reach boxes, eight cylinders per group, one array per bound and
-    // axis; the spare entries are empty boxes that every block misses.
-    let mut bounds = [[[0.0f32; 8]; 6]; MAX_GROUPS];
-    let groups = segs.len().div_ceil(8);
-    for (g, group) in bounds.iter_mut().enumerate().take(groups) {
-        for k in 0..8 {
-            let b: [f32; 6] = match segs.get(g * 8 + k) {
-                Some(s) => [s.lo.x, s.lo.y, s.lo.z, s.hi.x, s.hi.y, s.hi.z],
-                None => [
-                    f32::INFINITY,
-                    f32::INFINITY,
-                    f32::INFINITY,
-                    f32::NEG_INFINITY,
-                    f32::NEG_INFINITY,
-                    f32::NEG_INFINITY,
-                ],
-            };
-            for (axis, v) in b.into_iter().enumerate() {
-                group[axis][k] = v;
-            }
-        }
-    }
-    let load = |a: &[f32; 8]| _mm256_setr_ps(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7]);
+    // SAFETY: each array holds 8 floats.
+    let load = |a: &[f32; 8]| unsafe { _mm256_loadu_ps(a.as_ptr()) };
     for (k, (b, (((xs, ys), zs), best))) in node_blocks(ev, best).enumerate() {
         let mut d = block_start(init, k);
         let (blx, bly, blz) = (
@@ -1365,21 +1542,22 @@ unsafe fn nearest_cylinder_avx2(
             _mm256_set1_ps(b.hi.y),
             _mm256_set1_ps(b.hi.z),
         );
-        for (g, gb) in bounds.iter().enumerate().take(groups) {
-            // As `Segment::misses`, for eight cylinders.
+        for g in &segs.groups {
+            // As `Segment::misses`, for eight cylinders (the spare entries
+            // are empty boxes: always missed).
             let miss = _mm256_or_ps(
                 _mm256_or_ps(
-                    _mm256_cmp_ps::<_CMP_GT_OQ>(load(&gb[0]), bhx),
-                    _mm256_cmp_ps::<_CMP_LT_OQ>(load(&gb[3]), blx),
+                    _mm256_cmp_ps::<_CMP_GT_OQ>(load(&g.lo[0]), bhx),
+                    _mm256_cmp_ps::<_CMP_LT_OQ>(load(&g.hi[0]), blx),
                 ),
                 _mm256_or_ps(
                     _mm256_or_ps(
-                        _mm256_cmp_ps::<_CMP_GT_OQ>(load(&gb[1]), bhy),
-                        _mm256_cmp_ps::<_CMP_LT_OQ>(load(&gb[4]), bly),
+                        _mm256_cmp_ps::<_CMP_GT_OQ>(load(&g.lo[1]), bhy),
+                        _mm256_cmp_ps::<_CMP_LT_OQ>(load(&g.hi[1]), bly),
                     ),
                     _mm256_or_ps(
-                        _mm256_cmp_ps::<_CMP_GT_OQ>(load(&gb[2]), bhz),
-                        _mm256_cmp_ps::<_CMP_LT_OQ>(load(&gb[5]), blz),
+                        _mm256_cmp_ps::<_CMP_GT_OQ>(load(&g.lo[2]), bhz),
+                        _mm256_cmp_ps::<_CMP_LT_OQ>(load(&g.hi[2]), blz),
                     ),
                 ),
             );
@@ -1387,10 +1565,7 @@ unsafe fn nearest_cylinder_avx2(
             while hits != 0 {
                 let k = hits.trailing_zeros() as usize;
                 hits &= hits - 1;
-                let Some(s) = segs.get(g * 8 + k) else {
-                    break;
-                };
-                s.merge_into(xs, ys, zs, &mut d);
+                g.get(k).merge_into(xs, ys, zs, &mut d);
             }
         }
         best.copy_from_slice(&d);
@@ -1399,14 +1574,14 @@ unsafe fn nearest_cylinder_avx2(
 
 #[inline(always)]
 fn nearest_cylinder_portable(
-    segs: &[Segment],
+    segs: &Segments,
     ev: &Evidence,
     init: Option<&[f32]>,
     best: &mut [f32],
 ) {
     for (k, (b, (((xs, ys), zs), best))) in node_blocks(ev, best).enumerate() {
         let mut d = block_start(init, k);
-        for s in segs {
+        for s in segs.iter() {
             // A node beyond the reach would score `OUTSIDE`, which the
             // minimum ignores: skipping the block changes nothing.
             if s.misses(b) {
@@ -1591,7 +1766,7 @@ impl PartialBase {
             .iter()
             .filter_map(|&k| body.links().get(k).copied())
             .collect();
-        let mut segs = Vec::new();
+        let mut segs = Segments::default();
         fill_segments(params, &fixed, body_height, points, &mut segs);
         let mut best = vec![OUTSIDE; ev.stored_len()];
         nearest_cylinder(&segs, ev, None, &mut best);
@@ -1826,7 +2001,7 @@ pub fn link_support(
         form: FitnessForm::Surface,
         ..*params
     };
-    let mut segs = Vec::new();
+    let mut segs = Segments::default();
     fill_segments(&surface, body.links(), body_height, points, &mut segs);
     let mut nodes = vec![0usize; body.links().len()];
     for i in 0..ev.node_count() {
@@ -1973,8 +2148,8 @@ mod tests {
     #[test]
     fn every_build_of_the_node_loop_agrees_bit_for_bit() {
         // 203 nodes (not a multiple of the block) around 3 to 40 segments
-        // (a limb, the body's 24, and more than the AVX2 loop's 32), one of
-        // them non-finite (a NaN pose) in the larger sets.
+        // (a limb, the body's 24, and more), one of them non-finite (a NaN
+        // pose) in the larger sets.
         let mut state = 12345u32;
         let mut next = || {
             state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
@@ -1997,6 +2172,11 @@ mod tests {
             if count > 3 {
                 segs[5] = Segment::new(Vec3::NAN, Vec3::X, 0.05, 0.17);
             }
+            let segs = {
+                let mut grouped = Segments::default();
+                segs.iter().for_each(|s| grouped.push(s));
+                grouped
+            };
             let mut dispatched = vec![OUTSIDE; ev.stored_len()];
             nearest_cylinder(&segs, &ev, None, &mut dispatched);
             let mut portable = vec![OUTSIDE; ev.stored_len()];
@@ -2067,6 +2247,58 @@ mod tests {
             (f64::from(portable) - sum / weight).abs() < 2e-3,
             "{portable}"
         );
+    }
+
+    #[test]
+    fn every_build_of_the_segments_agrees_bit_for_bit() {
+        use rand::{Rng, SeedableRng};
+        let body = BodyModel::new(Vec3::NEG_Y);
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(5);
+        let n_points = body.point_count();
+        for round in 0..50 {
+            let mut points: Vec<Vec3> = (0..n_points)
+                .map(|_| {
+                    Vec3::new(
+                        rng.random_range(-1.0..1.0),
+                        rng.random_range(-1.0..1.0),
+                        rng.random_range(2.0..4.0),
+                    )
+                })
+                .collect();
+            // Now and then a link of length 0, or a NaN point.
+            match round % 5 {
+                0 => points[3] = points[body.links()[0].to],
+                1 => points[7] = Vec3::NAN,
+                _ => {}
+            }
+            for form in [FitnessForm::Surface, FitnessForm::Axis] {
+                let params = FitnessParams {
+                    form,
+                    ..FitnessParams::default()
+                };
+                // the whole body (three groups), and a limb's three links
+                for links in [body.links(), &body.links()[..3]] {
+                    let (mut fast, mut portable) = (Segments::default(), Segments::default());
+                    fill_segments(&params, links, 1.7, &points, &mut fast);
+                    fill_segments_portable(&params, links, 1.7, &points, &mut portable);
+                    assert_eq!(fast.len(), links.len());
+                    assert_eq!(fast.groups.len(), portable.groups.len());
+                    let bits = |g: &SegmentGroup| {
+                        let mut v: Vec<u32> = Vec::new();
+                        for c in [g.a, g.ab, g.lo, g.hi] {
+                            v.extend(c.iter().flatten().map(|x| x.to_bits()));
+                        }
+                        for c in [g.inv_len2, g.rho, g.reach2] {
+                            v.extend(c.iter().map(|x| x.to_bits()));
+                        }
+                        v
+                    };
+                    for (f, p) in fast.groups.iter().zip(&portable.groups) {
+                        assert_eq!(bits(f), bits(p), "round {round}");
+                    }
+                }
+            }
+        }
     }
 
     fn standing_points() -> Vec<Vec3> {
