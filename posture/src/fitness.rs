@@ -261,7 +261,14 @@ impl Silhouette {
                 cy: (intrinsics.cy / s) as f32,
                 cell_size: (s / intrinsics.fx) as f32,
             }),
-            cells: dist.into_iter().zip(depth).map(|(a, b)| [a, b]).collect(),
+            // One spare cell past the grid, for the vector reads of two
+            // neighbouring cells (see `vector_readable`).
+            cells: dist
+                .into_iter()
+                .zip(depth)
+                .map(|(a, b)| [a, b])
+                .chain([[0.0; 2]])
+                .collect(),
         })
     }
 
@@ -331,30 +338,30 @@ impl Silhouette {
     /// radius) of `min(penalty * inv_scale, 4)`, each penalty equal to
     /// [`Silhouette::penalty`]'s bit for bit, added in lane order. Where the
     /// CPU has AVX2 the lanes go through [`Silhouette::penalty_sum_avx2`]
-    /// together (the four cells of each sample read with gathers), else
-    /// through a loop over the lanes that reads the cells one sample at a
-    /// time.
+    /// together, else through a loop over the lanes.
     fn penalty_sum(&self, s: &SampleLanes, n: usize, inv_scale: f32) -> f32 {
         self.penalty_sum_with(s, n, inv_scale, true)
     }
 
-    /// Whether [`Silhouette::penalty_sum_avx2`]'s gathers may index the
-    /// cells: their float indices must fit in `i32` (grids beyond that,
-    /// over a billion cells, take the other path).
-    fn gatherable(&self) -> bool {
+    /// Whether [`Silhouette::penalty_sum_avx2`] may read the cells: they
+    /// hold the grid and one spare cell (a read of two neighbouring cells
+    /// may reach one past the last), and the cell indices fit in `i32`
+    /// (grids beyond that, over a billion cells, take the other path).
+    fn vector_readable(&self) -> bool {
         self.projection.is_some()
             && self.cells.len() <= (i32::MAX / 2) as usize
-            && self.cells.len() == self.width * self.height
+            && self.cells.len() == self.width * self.height + 1
     }
 
     /// [`Silhouette::penalty_sum`], by [`Silhouette::penalty_sum_avx2`]
-    /// when `gather` and the CPU has AVX2, else by the portable loop.
+    /// when `vector` and the CPU has AVX2, else by the portable loop.
     #[inline(always)]
-    fn penalty_sum_with(&self, s: &SampleLanes, n: usize, inv_scale: f32, gather: bool) -> f32 {
+    fn penalty_sum_with(&self, s: &SampleLanes, n: usize, inv_scale: f32, vector: bool) -> f32 {
         #[cfg(target_arch = "x86_64")]
-        if gather && self.gatherable() && std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU reported AVX2, and the grid is gatherable
-            // (checked just above): all that `penalty_sum_avx2` needs.
+        if vector && self.vector_readable() && std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU reported AVX2, and the grid is readable by
+            // vectors (checked just above): all that `penalty_sum_avx2`
+            // needs.
             #[allow(unsafe_code)]
             return unsafe { self.penalty_sum_avx2(s, n, inv_scale) };
         }
@@ -410,29 +417,33 @@ impl Silhouette {
 
     /// [`Silhouette::penalty_sum_portable`] on AVX2 vectors: the projection,
     /// the cell lookup and [`Silhouette::inside_penalty`] for all eight
-    /// lanes at once, the four cells of each sample read with gathers. The
+    /// lanes at once. Each lane's two cells of a row (both channels) are one
+    /// 16-byte read, and a transpose turns the reads into vectors (AVX2
+    /// gathers cost several times more on AMD's cores). The
     /// same operations in the same order (no fused multiply-add; `min` and
     /// `max` pick as the portable code's do, NaN included), so each lane's
     /// penalty equals the portable one bit for bit; the lanes are then added
     /// in order. A corner without depth adds `w * 0` to the depth sum and
     /// nothing to its weight, as the portable branch skips it. Lanes
     /// outside the image take [`Silhouette::penalty`] one at a time; their
-    /// cells are clamped into the grid, so the gathers stay inside it.
+    /// cells are clamped into the grid, so the reads stay inside it.
     ///
     /// # Safety
     /// The CPU must support AVX2 and the grid must be
-    /// [gatherable](Silhouette::gatherable).
+    /// [readable by vectors](Silhouette::vector_readable).
     #[cfg(target_arch = "x86_64")]
     #[allow(unsafe_code)]
     #[target_feature(enable = "avx2")]
     unsafe fn penalty_sum_avx2(&self, s: &SampleLanes, n: usize, inv_scale: f32) -> f32 {
         use std::arch::x86_64::{
-            __m256, _mm256_add_epi32, _mm256_add_ps, _mm256_and_ps, _mm256_blendv_ps,
-            _mm256_cmp_ps, _mm256_cvtepi32_ps, _mm256_cvttps_epi32, _mm256_div_ps,
-            _mm256_i32gather_ps, _mm256_loadu_ps, _mm256_max_epi32, _mm256_max_ps,
-            _mm256_min_epi32, _mm256_min_ps, _mm256_movemask_ps, _mm256_mul_ps, _mm256_mullo_epi32,
-            _mm256_set1_epi32, _mm256_set1_ps, _mm256_setzero_ps, _mm256_setzero_si256,
-            _mm256_sub_ps, _CMP_GE_OQ, _CMP_GT_OQ, _CMP_LT_OQ,
+            __m256, __m256i, _mm256_add_epi32, _mm256_add_ps, _mm256_and_ps, _mm256_blendv_ps,
+            _mm256_castps128_ps256, _mm256_castsi256_ps, _mm256_cmp_ps, _mm256_cmpeq_epi32,
+            _mm256_cvtepi32_ps, _mm256_cvttps_epi32, _mm256_div_ps, _mm256_insertf128_ps,
+            _mm256_loadu_ps, _mm256_max_epi32, _mm256_max_ps, _mm256_min_epi32, _mm256_min_ps,
+            _mm256_movemask_ps, _mm256_mul_ps, _mm256_mullo_epi32, _mm256_set1_epi32,
+            _mm256_set1_ps, _mm256_setzero_ps, _mm256_setzero_si256, _mm256_shuffle_ps,
+            _mm256_sub_ps, _mm256_unpackhi_ps, _mm256_unpacklo_ps, _mm_loadu_ps, _CMP_GE_OQ,
+            _CMP_GT_OQ, _CMP_LT_OQ,
         };
         let Some(k) = self.projection.as_ref() else {
             return 0.0;
@@ -505,33 +516,51 @@ impl Silhouette {
         let (fx, fy) = (unit(cx, i0), unit(cy, j0));
         let mpc = _mm256_mul_ps(z, _mm256_set1_ps(k.cell_size));
         let one_i = _mm256_set1_epi32(1);
-        let i1 = _mm256_min_epi32(_mm256_add_epi32(i0, one_i), wmax);
         let j1 = _mm256_min_epi32(_mm256_add_epi32(j0, one_i), hmax);
         let (gx, gy) = (_mm256_sub_ps(one, fx), _mm256_sub_ps(one, fy));
         let width = i32::try_from(self.width).unwrap_or(i32::MAX);
         let row = |j| _mm256_mullo_epi32(j, _mm256_set1_epi32(width));
-        let (r0, r1) = (row(j0), row(j1));
-        let base = self.cells.as_ptr().cast::<f32>();
+        // The right neighbour `i1` is `min(i0 + 1, width - 1)`: in the last
+        // column it is `i0`, so there the second cell read below (the next
+        // row's first) is replaced by the first.
+        let last_column = _mm256_castsi256_ps(_mm256_cmpeq_epi32(i0, wmax));
+        // Each row's two cells (i0, i1) of every lane, both channels.
+        let pair = |j| {
+            // SAFETY: `__m256i` is eight `i32` lanes, in order.
+            let at = unsafe {
+                std::mem::transmute::<__m256i, [i32; LANES]>(_mm256_add_epi32(row(j), i0))
+            };
+            // SAFETY: every cell index is `j width + i0` with
+            // `0 <= i0 < width` and `0 <= j < height` (clamped above), so
+            // the four floats read (the cell and the next) lie within the
+            // grid and its one spare cell (`vector_readable`).
+            let read = |k: usize| unsafe {
+                _mm_loadu_ps(self.cells.as_ptr().add(at[k] as usize).cast::<f32>())
+            };
+            let half =
+                |k: usize| _mm256_insertf128_ps::<1>(_mm256_castps128_ps256(read(k)), read(k + 4));
+            // Lane k of the row: [d(i0), z(i0), d(i0 + 1), z(i0 + 1)]; a 4 x 8
+            // transpose gives each of the four as eight lanes.
+            let (r0, r1, r2, r3) = (half(0), half(1), half(2), half(3));
+            let (t0, t1) = (_mm256_unpacklo_ps(r0, r1), _mm256_unpackhi_ps(r0, r1));
+            let (t2, t3) = (_mm256_unpacklo_ps(r2, r3), _mm256_unpackhi_ps(r2, r3));
+            let d0 = _mm256_shuffle_ps::<0x44>(t0, t2);
+            let z0 = _mm256_shuffle_ps::<0xEE>(t0, t2);
+            let d1 = _mm256_blendv_ps(_mm256_shuffle_ps::<0x44>(t1, t3), d0, last_column);
+            let z1 = _mm256_blendv_ps(_mm256_shuffle_ps::<0xEE>(t1, t3), z0, last_column);
+            [(d0, z0), (d1, z1)]
+        };
+        let [(d00, z00), (d10, z10)] = pair(j0);
+        let [(d01, z01), (d11, z11)] = pair(j1);
         let mut d = zero;
         let mut depth_sum = zero;
         let mut zw = zero;
-        for (idx, weight) in [
-            (_mm256_add_epi32(r0, i0), _mm256_mul_ps(gx, gy)),
-            (_mm256_add_epi32(r0, i1), _mm256_mul_ps(fx, gy)),
-            (_mm256_add_epi32(r1, i0), _mm256_mul_ps(gx, fy)),
-            (_mm256_add_epi32(r1, i1), _mm256_mul_ps(fx, fy)),
+        for ((cd, cz), weight) in [
+            ((d00, z00), _mm256_mul_ps(gx, gy)),
+            ((d10, z10), _mm256_mul_ps(fx, gy)),
+            ((d01, z01), _mm256_mul_ps(gx, fy)),
+            ((d11, z11), _mm256_mul_ps(fx, fy)),
         ] {
-            // Cell k's distance is float 2k of the grid, its depth 2k + 1.
-            let at = _mm256_add_epi32(idx, idx);
-            // SAFETY: 0 <= i <= width - 1 and 0 <= j <= height - 1 (all
-            // clamped above), so 2 (j width + i) + 1 < 2 width height, the
-            // floats of `cells`, which fit in i32 (gatherable).
-            let (cd, cz): (__m256, __m256) = unsafe {
-                (
-                    _mm256_i32gather_ps::<4>(base, at),
-                    _mm256_i32gather_ps::<4>(base, _mm256_add_epi32(at, one_i)),
-                )
-            };
             d = _mm256_add_ps(d, _mm256_mul_ps(weight, cd));
             let has = _mm256_cmp_ps::<_CMP_GT_OQ>(cz, zero);
             depth_sum = _mm256_add_ps(depth_sum, _mm256_and_ps(has, _mm256_mul_ps(weight, cz)));
@@ -2529,8 +2558,17 @@ mod tests {
             for i in 0..n {
                 // Inside, beside and outside the image, behind the camera,
                 // and now and then not finite.
-                let u = rng.random_range(-15.0..55.0);
-                let v = rng.random_range(-15.0..45.0);
+                let mut u = rng.random_range(-15.0..55.0);
+                let mut v = rng.random_range(-15.0..45.0);
+                // Every tenth round: the last column, whose right
+                // neighbour is the next row's first cell, and the last
+                // cell, whose is the spare one past the grid.
+                if round % 10 == 0 {
+                    u = rng.random_range(39.5..40.0);
+                    if i % 2 == 0 {
+                        v = rng.random_range(29.5..30.0);
+                    }
+                }
                 let z = match rng.random_range(0..20) {
                     0 => f64::NAN,
                     1 => f64::INFINITY,
@@ -2541,19 +2579,23 @@ mod tests {
                 (lanes.x[i], lanes.y[i], lanes.z[i]) = (p.x, p.y, z as f32);
                 lanes.rho[i] = rng.random_range(0.02..0.12);
             }
-            let scalar = (0..n).fold(0.0f32, |s, i| {
-                let p = Vec3::new(lanes.x[i], lanes.y[i], lanes.z[i]);
-                s + (sil.penalty(p, lanes.rho[i]) * 20.0).min(4.0)
-            });
-            // Both builds: AVX2 gathers (where the CPU has them) and the
-            // cells read one sample at a time.
-            for gather in [true, false] {
-                let batched = sil.penalty_sum_with(&lanes, n, 20.0, gather);
-                assert_eq!(
-                    batched.to_bits(),
-                    scalar.to_bits(),
-                    "round {round}, gather {gather}: {batched} vs {scalar}"
-                );
+            // The coverage's scale, and one small enough that no penalty
+            // reaches the cap (the grid's far corners count too).
+            for inv_scale in [20.0, 0.25] {
+                let scalar = (0..n).fold(0.0f32, |s, i| {
+                    let p = Vec3::new(lanes.x[i], lanes.y[i], lanes.z[i]);
+                    s + (sil.penalty(p, lanes.rho[i]) * inv_scale).min(4.0)
+                });
+                // Both builds: AVX2 (where the CPU has it) and the portable
+                // loop.
+                for vector in [true, false] {
+                    let batched = sil.penalty_sum_with(&lanes, n, inv_scale, vector);
+                    assert_eq!(
+                        batched.to_bits(),
+                        scalar.to_bits(),
+                        "round {round}, vector {vector}: {batched} vs {scalar}"
+                    );
+                }
             }
         }
     }
