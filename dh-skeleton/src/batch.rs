@@ -12,7 +12,7 @@
 
 use glam::{Affine3A, Vec3};
 
-use crate::compiled::{Alpha, CParam, Op, Rot, Src, MAX_LIVE_TRANSFORMS};
+use crate::compiled::{Alpha, CParam, CompiledFrame, Op, Rot, Src, MAX_LIVE_TRANSFORMS};
 use crate::error::Error;
 use crate::tree::{check_len, KinematicTree};
 use crate::trig::sin_cos_lanes;
@@ -20,7 +20,7 @@ use crate::trig::sin_cos_lanes;
 /// Poses per SIMD group of the batched path.
 pub const LANES: usize = 8;
 
-type L = [f32; LANES];
+pub(crate) type L = [f32; LANES];
 
 /// The link lengths of a batch.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -139,6 +139,11 @@ impl BatchPositions {
         Some(Vec3::new(c.x[pose], c.y[pose], c.z[pose]))
     }
 
+    /// The x, y and z coordinates to write, frame-major.
+    pub(crate) fn as_mut_slices(&mut self) -> (&mut [f32], &mut [f32], &mut [f32]) {
+        (&mut self.x, &mut self.y, &mut self.z)
+    }
+
     /// All x, y and z coordinates, frame-major (see the type's docs).
     #[must_use]
     pub fn as_slices(&self) -> (&[f32], &[f32], &[f32]) {
@@ -147,19 +152,19 @@ impl BatchPositions {
 }
 
 /// A 3-vector on 8 lanes, by component.
-type V3 = [L; 3];
+pub(crate) type V3 = [L; 3];
 
 /// A transform on 8 lanes: `r[col][component]`, `t[component]`.
 #[derive(Clone, Copy)]
-struct LaneAffine {
-    r: [V3; 3],
-    t: V3,
+pub(crate) struct LaneAffine {
+    pub(crate) r: [V3; 3],
+    pub(crate) t: V3,
 }
 
-const ZERO: L = [0.0; LANES];
+pub(crate) const ZERO: L = [0.0; LANES];
 
 impl LaneAffine {
-    const IDENTITY: LaneAffine = LaneAffine {
+    pub(crate) const IDENTITY: LaneAffine = LaneAffine {
         r: [
             [[1.0; LANES], ZERO, ZERO],
             [ZERO, [1.0; LANES], ZERO],
@@ -171,23 +176,23 @@ impl LaneAffine {
 
 /// The most angles the batched path transposes into a stack buffer; trees
 /// with more read each lane's angles from the caller's slice directly.
-const MAX_TRANSPOSED_ANGLES: usize = 64;
+pub(crate) const MAX_TRANSPOSED_ANGLES: usize = 64;
 
 /// The per-group inputs: angles transposed to lanes, lengths.
-struct Group<'a> {
+pub(crate) struct Group<'a> {
     /// `angles[k]` = angle `k` of the group's poses (if transposed).
-    angles: [L; MAX_TRANSPOSED_ANGLES],
-    transposed: bool,
+    pub(crate) angles: [L; MAX_TRANSPOSED_ANGLES],
+    pub(crate) transposed: bool,
     /// Pose index per lane (for the untransposed fallback and per-pose lengths).
-    idx: [usize; LANES],
-    all_angles: &'a [f32],
-    n_angles: usize,
-    lengths: BatchLengths<'a>,
-    n_lengths: usize,
+    pub(crate) idx: [usize; LANES],
+    pub(crate) all_angles: &'a [f32],
+    pub(crate) n_angles: usize,
+    pub(crate) lengths: BatchLengths<'a>,
+    pub(crate) n_lengths: usize,
 }
 
 impl Group<'_> {
-    fn load(&mut self, idx: [usize; LANES]) {
+    pub(crate) fn load(&mut self, idx: [usize; LANES]) {
         self.idx = idx;
         if self.transposed {
             let na = self.n_angles;
@@ -220,7 +225,7 @@ impl Group<'_> {
 
     /// `[sin theta, cos theta]` of a DH row (unused for a fixed frame).
     #[inline(always)]
-    fn sin_cos(&self, op: &Op) -> [L; 2] {
+    pub(crate) fn sin_cos(&self, op: &Op) -> [L; 2] {
         match *op {
             Op::Dh {
                 angle: Some(k),
@@ -388,7 +393,7 @@ fn fixed_axes(p: &LaneAffine, rot: &Rot, dst: &mut [V3; 3]) {
 /// One frame from its parent `p`, written into `dst`; only its origin
 /// when `AXES` is false (the frame has no children).
 #[inline(always)]
-fn step<const AXES: bool>(
+pub(crate) fn step<const AXES: bool>(
     op: &Op,
     p: &LaneAffine,
     g: &Group<'_>,
@@ -408,8 +413,42 @@ fn step<const AXES: bool>(
     }
 }
 
+/// One compiled frame on the lanes of group `g`: computed from the root or
+/// its parent's slot, stored in its own slot if it has children (only its
+/// origin, in `leaf`, if not); returns its origin.
+#[inline(always)]
+pub(crate) fn frame_lanes<'s>(
+    c: &CompiledFrame,
+    root: &LaneAffine,
+    slots: &'s mut [LaneAffine; MAX_LIVE_TRANSFORMS],
+    leaf: &'s mut LaneAffine,
+    g: &Group<'_>,
+) -> &'s V3 {
+    let sc = &g.sin_cos(&c.op);
+    // Compiled slots: a frame's own slot differs from its parent's.
+    match (c.src, c.store) {
+        (Src::Root, None) => {
+            step::<false>(&c.op, root, g, sc, leaf);
+            &leaf.t
+        }
+        (Src::Slot(s), None) => {
+            step::<false>(&c.op, &slots[s], g, sc, leaf);
+            &leaf.t
+        }
+        (Src::Root, Some(d)) => {
+            step::<true>(&c.op, root, g, sc, &mut slots[d]);
+            &slots[d].t
+        }
+        (Src::Slot(s), Some(d)) => {
+            let (parent, dst) = read_write(slots, s, d);
+            step::<true>(&c.op, parent, g, sc, dst);
+            &dst.t
+        }
+    }
+}
+
 /// Fills `out` with the root transforms of one group.
-fn root_lanes(out: &mut LaneAffine, roots: &BatchRoots<'_>, idx: &[usize; LANES]) {
+pub(crate) fn root_lanes(out: &mut LaneAffine, roots: &BatchRoots<'_>, idx: &[usize; LANES]) {
     let mut set = |i: usize, a: &Affine3A| {
         let cols = [a.matrix3.x_axis, a.matrix3.y_axis, a.matrix3.z_axis];
         for (c, col) in cols.iter().enumerate() {
@@ -465,7 +504,7 @@ fn read_write(slots: &mut [LaneAffine], s: usize, d: usize) -> (&LaneAffine, &mu
 
 /// Writes the lanes `..valid` of `v` at `dst[at..]`.
 #[inline(always)]
-fn write_lanes(dst: &mut [f32], at: usize, v: &L, valid: usize) {
+pub(crate) fn write_lanes(dst: &mut [f32], at: usize, v: &L, valid: usize) {
     if valid == LANES {
         dst[at..at + LANES].copy_from_slice(v);
     } else {
@@ -475,7 +514,7 @@ fn write_lanes(dst: &mut [f32], at: usize, v: &L, valid: usize) {
     }
 }
 
-fn first_non_finite(v: &[f32]) -> Option<usize> {
+pub(crate) fn first_non_finite(v: &[f32]) -> Option<usize> {
     // A branch-free pass first (vectorised), the position only on failure.
     let all_finite = v.iter().fold(true, |acc, x| acc & x.is_finite());
     if all_finite {
@@ -503,6 +542,42 @@ impl KinematicTree {
         let n = out.n_poses;
         let (na, nl) = (self.n_angles(), self.n_lengths());
         check_len("output", self.frame_count(), out.n_frames)?;
+        self.check_batch(batch, n)?;
+        if n == 0 {
+            return Ok(());
+        }
+        let mut slots = [LaneAffine::IDENTITY; MAX_LIVE_TRANSFORMS];
+        let mut root = LaneAffine::IDENTITY;
+        let mut leaf = LaneAffine::IDENTITY;
+        let mut g = Group {
+            angles: [ZERO; MAX_TRANSPOSED_ANGLES],
+            transposed: na <= MAX_TRANSPOSED_ANGLES,
+            idx: [0; LANES],
+            all_angles: batch.angles,
+            n_angles: na,
+            lengths: batch.lengths,
+            n_lengths: nl,
+        };
+        for start in (0..n).step_by(LANES) {
+            let valid = (n - start).min(LANES);
+            let idx: [usize; LANES] = std::array::from_fn(|i| start + i.min(valid - 1));
+            g.load(idx);
+            root_lanes(&mut root, &batch.roots, &idx);
+            for (f, c) in self.compiled.iter().enumerate() {
+                let t = frame_lanes(c, &root, &mut slots, &mut leaf, &g);
+                let at = f * n + start;
+                write_lanes(&mut out.x, at, &t[0], valid);
+                write_lanes(&mut out.y, at, &t[1], valid);
+                write_lanes(&mut out.z, at, &t[2], valid);
+            }
+        }
+        Ok(())
+    }
+
+    /// The input checks of [`fk_batch`](Self::fk_batch) for a batch of `n`
+    /// poses (all but the output's): lengths, then finiteness.
+    pub(crate) fn check_batch(&self, batch: &PoseBatch<'_>, n: usize) -> Result<(), Error> {
+        let (na, nl) = (self.n_angles(), self.n_lengths());
         check_len("angles", n * na, batch.angles.len())?;
         match batch.lengths {
             BatchLengths::Shared(l) => check_len("lengths", nl, l.len())?,
@@ -536,54 +611,6 @@ impl KinematicTree {
                 what: "root",
                 index,
             });
-        }
-        if n == 0 {
-            return Ok(());
-        }
-        let mut slots = [LaneAffine::IDENTITY; MAX_LIVE_TRANSFORMS];
-        let mut root = LaneAffine::IDENTITY;
-        let mut leaf = LaneAffine::IDENTITY;
-        let mut g = Group {
-            angles: [ZERO; MAX_TRANSPOSED_ANGLES],
-            transposed: na <= MAX_TRANSPOSED_ANGLES,
-            idx: [0; LANES],
-            all_angles: batch.angles,
-            n_angles: na,
-            lengths: batch.lengths,
-            n_lengths: nl,
-        };
-        for start in (0..n).step_by(LANES) {
-            let valid = (n - start).min(LANES);
-            let idx: [usize; LANES] = std::array::from_fn(|i| start + i.min(valid - 1));
-            g.load(idx);
-            root_lanes(&mut root, &batch.roots, &idx);
-            for (f, c) in self.compiled.iter().enumerate() {
-                let sc = &g.sin_cos(&c.op);
-                // Compiled slots: a frame's own slot differs from its parent's.
-                let t = match (c.src, c.store) {
-                    (Src::Root, None) => {
-                        step::<false>(&c.op, &root, &g, sc, &mut leaf);
-                        &leaf.t
-                    }
-                    (Src::Slot(s), None) => {
-                        step::<false>(&c.op, &slots[s], &g, sc, &mut leaf);
-                        &leaf.t
-                    }
-                    (Src::Root, Some(d)) => {
-                        step::<true>(&c.op, &root, &g, sc, &mut slots[d]);
-                        &slots[d].t
-                    }
-                    (Src::Slot(s), Some(d)) => {
-                        let (parent, dst) = read_write(&mut slots, s, d);
-                        step::<true>(&c.op, parent, &g, sc, dst);
-                        &dst.t
-                    }
-                };
-                let at = f * n + start;
-                write_lanes(&mut out.x, at, &t[0], valid);
-                write_lanes(&mut out.y, at, &t[1], valid);
-                write_lanes(&mut out.z, at, &t[2], valid);
-            }
         }
         Ok(())
     }

@@ -93,6 +93,35 @@ pub enum Error {
         /// The length given.
         got: usize,
     },
+    /// An angle index given to a query is out of range.
+    #[error("angle index {angle} is out of range (the tree has {n_angles} angles)")]
+    AngleIndexOutOfRange {
+        /// The index given.
+        angle: usize,
+        /// The number of angles of the tree.
+        n_angles: usize,
+    },
+    /// A [`MovingFrames`](crate::MovingFrames) or
+    /// [`FrameTransforms`](crate::FrameTransforms) was made for a tree of
+    /// another shape (frame, angle or length count).
+    #[error("{what}: made for a tree of another shape")]
+    TreeMismatch {
+        /// Which input: `"moving frames"` or `"reference"`.
+        what: &'static str,
+    },
+    /// A pose given to
+    /// [`fk_batch_moving`](crate::KinematicTree::fk_batch_moving) differs
+    /// from the reference in an angle that drives a frame that does not
+    /// move (whose reference transform would then be wrong for it).
+    #[error(
+        "pose {pose}: angle {angle} drives frames that do not move and differs from the reference"
+    )]
+    DiffersFromReference {
+        /// Index of the pose in the batch.
+        pose: usize,
+        /// The angle index.
+        angle: usize,
+    },
     /// An input value (angle, length, root transform entry) is NaN or infinite.
     #[error("{what}[{index}] is not finite")]
     NonFiniteInput {

@@ -11,6 +11,10 @@
 //!   (f64, nalgebra), [`KinematicTree::fk_fast`] (f32, glam) and
 //!   [`KinematicTree::fk_batch`] (f32, 8 poses per SIMD group,
 //!   structure-of-arrays: [`PoseBatch`] in, [`BatchPositions`] out).
+//!   For poses that differ from a reference pose only in some angles (one
+//!   limb searched at a time), [`KinematicTree::fk_batch_moving`] computes
+//!   only the frames that depend on them ([`MovingFrames`]), from the
+//!   reference's [`FrameTransforms`], bit for bit as `fk_batch` does.
 //! - [`RootPose`]: the rigid transform from the body frame to the camera.
 //! - [`HumanModel`]: the table of `docs/human-model.md` (20 angles, 8
 //!   lengths, 15 joints plus `head`, rib points, anatomical limits, Winter's
@@ -51,6 +55,7 @@ mod error;
 mod fast;
 mod human;
 mod joint;
+mod partial;
 mod root;
 #[cfg(feature = "serde")]
 mod serde_impl;
@@ -70,6 +75,7 @@ pub use dh::dh_transform;
 pub use error::Error;
 pub use human::HumanModel;
 pub use joint::{Joint, ParseJointError};
+pub use partial::{FrameTransforms, MovingFrames};
 pub use root::RootPose;
 pub use spec::{DhRow, FrameKind, FrameSpec, Param, IDENTITY_ROTATION};
 pub use tree::{KinematicTree, ResolvedFrame};

@@ -392,3 +392,167 @@ fn empty_batch_is_fine_and_errors_display_their_fields() {
         "frame 4: length slot 9 is out of range (the tree has 8 lengths)"
     );
 }
+
+#[test]
+fn moving_frames_path_errors() {
+    let t = human();
+    let (na, n) = (t.n_angles(), t.frame_count());
+    let lf = [0.3f32; 8];
+    let id = Affine3A::IDENTITY;
+    let q = [0.1f32; 20];
+    let pose = PoseBatch {
+        angles: &q,
+        lengths: BatchLengths::Shared(&lf),
+        roots: BatchRoots::Shared(id),
+    };
+
+    // The angle set.
+    assert_eq!(
+        t.moving_frames(&[0, 20]),
+        Err(Error::AngleIndexOutOfRange {
+            angle: 20,
+            n_angles: 20
+        })
+    );
+    let arm = t.moving_frames(&[0, 1, 2, 3]).unwrap();
+    assert_eq!(arm.frame_count(), 4);
+    assert_eq!(t.moving_frames(&[]).unwrap().frame_count(), 0);
+
+    // The reference: as fk_batch for one pose.
+    let wl = |what, expected, got| {
+        Err(Error::WrongLength {
+            what,
+            expected,
+            got,
+        })
+    };
+    let bad = PoseBatch {
+        angles: &q[..19],
+        ..pose
+    };
+    assert_eq!(t.frame_transforms(&bad).map(|_| ()), wl("angles", 20, 19));
+    let bad = PoseBatch {
+        lengths: BatchLengths::PerPose(&lf[..7]),
+        ..pose
+    };
+    assert_eq!(t.frame_transforms(&bad).map(|_| ()), wl("lengths", 8, 7));
+    let bad = PoseBatch {
+        roots: BatchRoots::Params(&q[..5]),
+        ..pose
+    };
+    assert_eq!(t.frame_transforms(&bad).map(|_| ()), wl("roots", 6, 5));
+    let mut qn = q;
+    qn[7] = f32::NAN;
+    let bad = PoseBatch {
+        angles: &qn,
+        ..pose
+    };
+    assert_eq!(
+        t.frame_transforms(&bad).map(|_| ()),
+        Err(Error::NonFiniteInput {
+            what: "angles",
+            index: 7
+        })
+    );
+    let reference = t.frame_transforms(&pose).unwrap();
+    assert_eq!(reference.frame_count(), n);
+    assert_eq!(reference.frame(n), None);
+    assert_eq!(reference.origin(n), None);
+    assert_eq!(reference.angles(), &q);
+    assert_eq!(reference.lengths(), &lf);
+
+    // The batched call.
+    let mut angles: Vec<f32> = (0..3).flat_map(|_| q).collect();
+    let mut out = BatchPositions::new(arm.frame_count(), 3);
+    assert_eq!(
+        t.fk_batch_moving(&arm, &reference, &angles, &mut out),
+        Ok(())
+    );
+    assert_eq!(
+        t.fk_batch_moving(&arm, &reference, &angles, &mut BatchPositions::new(n, 3)),
+        wl("output", 4, n)
+    );
+    assert_eq!(
+        t.fk_batch_moving(&arm, &reference, &angles[..2 * na + 1], &mut out),
+        wl("angles", 60, 41)
+    );
+    angles[na + 2] = 5.0; // a moving angle: fine
+    assert_eq!(
+        t.fk_batch_moving(&arm, &reference, &angles, &mut out),
+        Ok(())
+    );
+    angles[2 * na + 9] = 0.2; // the neck's: not the reference's
+    assert_eq!(
+        t.fk_batch_moving(&arm, &reference, &angles, &mut out),
+        Err(Error::DiffersFromReference { pose: 2, angle: 9 })
+    );
+    angles[2 * na + 9] = f32::INFINITY;
+    assert_eq!(
+        t.fk_batch_moving(&arm, &reference, &angles, &mut out),
+        Err(Error::NonFiniteInput {
+            what: "angles",
+            index: 2 * na + 9
+        })
+    );
+    angles[2 * na + 9] = 0.1;
+    // -0.0 and 0.0 are not the same bits: a fixed angle must match exactly.
+    let mut qz = q;
+    qz[9] = 0.0;
+    let zero_ref = t
+        .frame_transforms(&PoseBatch {
+            angles: &qz,
+            ..pose
+        })
+        .unwrap();
+    qz[9] = -0.0;
+    assert_eq!(
+        t.fk_batch_moving(&arm, &zero_ref, &qz, &mut BatchPositions::new(4, 1)),
+        Err(Error::DiffersFromReference { pose: 0, angle: 9 })
+    );
+
+    // Made for another tree.
+    let small = build(vec![fixed(None), dh(Some(0), 0), dh(Some(1), 1)]).unwrap();
+    let small_moving = small.moving_frames(&[1]).unwrap();
+    assert_eq!(
+        t.fk_batch_moving(&small_moving, &reference, &angles, &mut out),
+        Err(Error::TreeMismatch {
+            what: "moving frames"
+        })
+    );
+    let small_ref = small
+        .frame_transforms(&PoseBatch {
+            angles: &[0.0, 0.0],
+            lengths: BatchLengths::Shared(&[0.5]),
+            roots: BatchRoots::Shared(id),
+        })
+        .unwrap();
+    assert_eq!(
+        t.fk_batch_moving(&arm, &small_ref, &angles, &mut out),
+        Err(Error::TreeMismatch { what: "reference" })
+    );
+
+    // No poses, or no moving frames: nothing to do.
+    assert_eq!(
+        t.fk_batch_moving(&arm, &reference, &[], &mut BatchPositions::new(4, 0)),
+        Ok(())
+    );
+    let none = t.moving_frames(&[]).unwrap();
+    assert_eq!(none.fixed_angles().len(), na);
+    let same: Vec<f32> = (0..3).flat_map(|_| q).collect();
+    assert_eq!(
+        t.fk_batch_moving(&none, &reference, &same, &mut BatchPositions::new(0, 3)),
+        Ok(())
+    );
+    assert_eq!(
+        t.fk_batch_moving(&none, &reference, &angles, &mut BatchPositions::new(0, 3)),
+        Err(Error::DiffersFromReference { pose: 1, angle: 2 })
+    );
+    assert_eq!(
+        Error::DiffersFromReference { pose: 2, angle: 9 }.to_string(),
+        "pose 2: angle 9 drives frames that do not move and differs from the reference"
+    );
+    assert_eq!(
+        Error::TreeMismatch { what: "reference" }.to_string(),
+        "reference: made for a tree of another shape"
+    );
+}
