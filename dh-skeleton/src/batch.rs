@@ -393,7 +393,7 @@ fn fixed_axes(p: &LaneAffine, rot: &Rot, dst: &mut [V3; 3]) {
 /// One frame from its parent `p`, written into `dst`; only its origin
 /// when `AXES` is false (the frame has no children).
 #[inline(always)]
-pub(crate) fn step<const AXES: bool>(
+fn step<const AXES: bool>(
     op: &Op,
     p: &LaneAffine,
     g: &Group<'_>,
@@ -417,10 +417,10 @@ pub(crate) fn step<const AXES: bool>(
 /// its parent's slot, stored in its own slot if it has children (only its
 /// origin, in `leaf`, if not); returns its origin.
 #[inline(always)]
-pub(crate) fn frame_lanes<'s>(
+pub(crate) fn frame_lanes<'s, const N: usize>(
     c: &CompiledFrame,
     root: &LaneAffine,
-    slots: &'s mut [LaneAffine; MAX_LIVE_TRANSFORMS],
+    slots: &'s mut [LaneAffine; N],
     leaf: &'s mut LaneAffine,
     g: &Group<'_>,
 ) -> &'s V3 {

@@ -23,7 +23,7 @@ fn value(p: CParam, l: &[f32]) -> f32 {
 /// `c1 = cos * p1 - sin * p0`, the origin moves by `d * p2 + a * c0`, and the
 /// twist mixes `c1` and `p2`.
 #[inline(always)]
-fn step(op: &Op, p: &Affine3A, q: &[f32], l: &[f32], need_rot: bool) -> (Mat3A, Vec3A) {
+pub(crate) fn step(op: &Op, p: &Affine3A, q: &[f32], l: &[f32], need_rot: bool) -> (Mat3A, Vec3A) {
     let (p0, p1, p2) = (p.matrix3.x_axis, p.matrix3.y_axis, p.matrix3.z_axis);
     match *op {
         Op::Dh {

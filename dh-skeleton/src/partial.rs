@@ -13,17 +13,23 @@
 //! then computed by the same standard-DH kernel (Denavit & Hartenberg 1955;
 //! the seed paper's eq. 19, expanded as in `fast.rs`) or fixed-frame step as
 //! in [`KinematicTree::fk_batch`], on the same [`LANES`] lanes, in the same
-//! order: the moving frames' origins equal `fk_batch`'s bit for bit for the
-//! same poses (tested). No `unsafe`, no allocation in the batched call.
+//! order. The reference's transforms are computed one pose at a time by the
+//! scalar path's step, whose products and sums are the lane kernels' in the
+//! same order, and its root as the batched path makes it. So the moving
+//! frames' origins equal `fk_batch`'s bit for bit for the same poses
+//! (tested on random tables and the human model). The moving frames get
+//! slots of their own, so a call sets up as few lane transforms as they
+//! need. No `unsafe`, no allocation in the batched call.
 
 use glam::{Affine3A, Mat3A, Vec3, Vec3A};
 
 use crate::batch::{
-    first_non_finite, frame_lanes, root_lanes, step, write_lanes, BatchLengths, BatchPositions,
-    Group, LaneAffine, PoseBatch, LANES, MAX_TRANSPOSED_ANGLES, ZERO,
+    first_non_finite, frame_lanes, root_lanes, write_lanes, BatchLengths, BatchPositions, Group,
+    LaneAffine, PoseBatch, LANES, MAX_TRANSPOSED_ANGLES, ZERO,
 };
-use crate::compiled::{Src, MAX_LIVE_TRANSFORMS};
+use crate::compiled::{CompiledFrame, Src, MAX_LIVE_TRANSFORMS};
 use crate::error::Error;
+use crate::fast::step as fast_step;
 use crate::spec::FrameKind;
 use crate::tree::{check_len, KinematicTree};
 
@@ -31,15 +37,16 @@ use crate::tree::{check_len, KinematicTree};
 /// [`KinematicTree::moving_frames`]: the frames driven by one of the angles
 /// and all their descendants, in table order. Output row `k` of
 /// [`KinematicTree::fk_batch_moving`] is frame [`frames()[k]`](Self::frames).
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct MovingFrames {
     /// The moving angles, ascending, without repeats.
     angles: Vec<usize>,
     /// The moving frames, ascending.
     frames: Vec<usize>,
-    /// Per moving frame, the frame (that does not move) whose reference
-    /// transform its parent's slot is loaded from: a subtree's first frame.
-    loads: Vec<Option<usize>>,
+    /// Per moving frame, its compiled step with slots of its own.
+    ops: Vec<MovingOp>,
+    /// How many slots `ops` use.
+    slot_count: usize,
     /// Output row of each frame of the tree, `None` for a frame that does
     /// not move.
     rows: Vec<Option<usize>>,
@@ -48,8 +55,21 @@ pub struct MovingFrames {
     /// The angles that frames that do not move read, ascending: the poses
     /// must keep the reference's values of these.
     fixed_angles: Vec<usize>,
-    /// The shape of the tree it was made for.
+    /// Per angle, whether it is in `fixed_angles`.
+    fixed_mask: Vec<bool>,
+    /// The shape of the tree it was made for (with `rows.len()` frames).
     n_angles: usize,
+    n_lengths: usize,
+}
+
+/// One moving frame's step: the tree's compiled frame with slots numbered
+/// among the moving frames only (so that few need setting up per call).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct MovingOp {
+    frame: CompiledFrame,
+    /// For a subtree's first frame, whose parent does not move: that
+    /// parent, whose reference transform is put in the source slot first.
+    load: Option<usize>,
 }
 
 impl MovingFrames {
@@ -197,7 +217,10 @@ impl KinematicTree {
     /// of them, and all descendants of those. An empty set moves no frame.
     ///
     /// # Errors
-    /// [`Error::AngleIndexOutOfRange`] for an index `>= n_angles`.
+    /// [`Error::AngleIndexOutOfRange`] for an index `>= n_angles`. (The
+    /// moving frames need at most as many slots as the whole tree, which
+    /// [`KinematicTree::new`] checked, so [`Error::TooManyLiveTransforms`]
+    /// does not occur.)
     pub fn moving_frames(&self, angles: &[usize]) -> Result<MovingFrames, Error> {
         let n_angles = self.n_angles();
         if let Some(&angle) = angles.iter().find(|&&a| a >= n_angles) {
@@ -224,10 +247,7 @@ impl KinematicTree {
             }
         }
         let frames: Vec<usize> = (0..specs.len()).filter(|&i| moves[i]).collect();
-        let loads = frames
-            .iter()
-            .map(|&f| specs[f].parent.filter(|&p| !moves[p]))
-            .collect();
+        let (ops, slot_count) = self.moving_ops(&frames, &moves)?;
         let mut rows = vec![None; specs.len()];
         for (k, &f) in frames.iter().enumerate() {
             rows[f] = Some(k);
@@ -235,59 +255,113 @@ impl KinematicTree {
         Ok(MovingFrames {
             angles: set,
             frames,
-            loads,
+            ops,
+            slot_count,
             rows,
             read_angles: sorted_set(read),
+            fixed_mask: (0..n_angles).map(|k| fixed.contains(&k)).collect(),
             fixed_angles: sorted_set(fixed),
             n_angles,
+            n_lengths: self.n_lengths(),
         })
     }
 
+    /// The compiled steps of the moving frames `frames` (`moves[f]` for
+    /// each frame of the table), their slots allocated as `compile` does
+    /// (a frame's own slot before its source's is released, so the two
+    /// differ), and the number of slots.
+    fn moving_ops(
+        &self,
+        frames: &[usize],
+        moves: &[bool],
+    ) -> Result<(Vec<MovingOp>, usize), Error> {
+        let specs = self.frames();
+        let mut last_child: Vec<Option<usize>> = vec![None; specs.len()];
+        for &f in frames {
+            if let Some(p) = specs[f].parent.filter(|&p| moves[p]) {
+                last_child[p] = Some(f);
+            }
+        }
+        let mut slot_of: Vec<Option<usize>> = vec![None; specs.len()];
+        let (mut free, mut count) = (Vec::new(), 0usize);
+        let mut alloc = |free: &mut Vec<usize>| {
+            free.pop().unwrap_or_else(|| {
+                count += 1;
+                count - 1
+            })
+        };
+        let mut ops = Vec::with_capacity(frames.len());
+        for &f in frames {
+            let c = self.compiled[f];
+            // (source, frame to load into it, slot released after the step)
+            let (src, load, release) = match specs[f].parent {
+                None => (Src::Root, None, None),
+                Some(p) if moves[p] => {
+                    // A parent has a child (this frame), so it has a slot.
+                    let s = slot_of[p].unwrap_or_default();
+                    (Src::Slot(s), None, (last_child[p] == Some(f)).then_some(s))
+                }
+                Some(p) => {
+                    let s = alloc(&mut free);
+                    (Src::Slot(s), Some(p), Some(s))
+                }
+            };
+            let store = c.store.map(|_| alloc(&mut free));
+            free.extend(release);
+            slot_of[f] = store;
+            ops.push(MovingOp {
+                frame: CompiledFrame { src, store, ..c },
+                load,
+            });
+        }
+        // At most the whole tree's live transforms (checked at construction)
+        // are live here, but say so rather than index past the buffer.
+        if count > MAX_LIVE_TRANSFORMS {
+            return Err(Error::TooManyLiveTransforms {
+                frame: frames.last().copied().unwrap_or_default(),
+                max: MAX_LIVE_TRANSFORMS,
+            });
+        }
+        Ok((ops, count))
+    }
+
     /// Every frame's transform of the one pose in `pose` (its angles hold
-    /// `n_angles` values, its lengths and roots one pose's), computed by the
-    /// batched path's kernels as [`fk_batch`](Self::fk_batch) computes them:
-    /// the reference of [`fk_batch_moving`](Self::fk_batch_moving). Allocates
-    /// the result.
+    /// `n_angles` values, its lengths and roots one pose's): the reference of
+    /// [`fk_batch_moving`](Self::fk_batch_moving). The root is made as
+    /// [`fk_batch`](Self::fk_batch) makes it and each frame by the fast
+    /// path's step (every frame with its axes), whose operations are the
+    /// batched kernels' lane by lane: the origins are `fk_batch`'s for this
+    /// pose bit for bit (tested). Allocates the result.
     ///
     /// # Errors
     /// As [`fk_batch`](Self::fk_batch) for a batch of one pose:
     /// [`Error::WrongLength`], [`Error::NonFiniteInput`].
     pub fn frame_transforms(&self, pose: &PoseBatch<'_>) -> Result<FrameTransforms, Error> {
         self.check_batch(pose, 1)?;
-        let (na, nl) = (self.n_angles(), self.n_lengths());
         let (BatchLengths::Shared(lengths) | BatchLengths::PerPose(lengths)) = pose.lengths;
-        let idx = [0; LANES];
-        let mut g = Group {
-            angles: [ZERO; MAX_TRANSPOSED_ANGLES],
-            transposed: na <= MAX_TRANSPOSED_ANGLES,
-            idx,
-            all_angles: pose.angles,
-            n_angles: na,
-            lengths: BatchLengths::Shared(lengths),
-            n_lengths: nl,
-        };
-        g.load(idx);
+        // The root as the batched path makes it (lane 0 of a group).
         let mut root = LaneAffine::IDENTITY;
-        root_lanes(&mut root, &pose.roots, &idx);
-        let mut slots = [LaneAffine::IDENTITY; MAX_LIVE_TRANSFORMS];
-        let mut frames = Vec::with_capacity(self.frame_count());
-        for c in &self.compiled {
-            // As `fk_batch`, but every frame with its axes (a leaf's origin
-            // is the same either way).
-            let mut own = LaneAffine::IDENTITY;
-            let parent = match c.src {
-                Src::Root => &root,
-                Src::Slot(s) => &slots[s],
-            };
-            step::<true>(&c.op, parent, &g, &g.sin_cos(&c.op), &mut own);
-            frames.push(lane(&own, 0));
-            if let Some(d) = c.store {
-                slots[d] = own;
-            }
+        root_lanes(&mut root, &pose.roots, &[0; LANES]);
+        let root = lane(&root, 0);
+        // The frames by the scalar path's step (`fk_fast`'s), every frame
+        // with its axes: the batched kernels' products and sums, lane by
+        // lane, in the same order, so the same bits.
+        let mut frames: Vec<Affine3A> = Vec::with_capacity(self.frame_count());
+        for (c, spec) in self.compiled.iter().zip(self.frames()) {
+            // Parents come first (validated), so `frames[p]` exists.
+            let parent = spec
+                .parent
+                .and_then(|p| frames.get(p).copied())
+                .unwrap_or(root);
+            let (matrix3, translation) = fast_step(&c.op, &parent, pose.angles, lengths, true);
+            frames.push(Affine3A {
+                matrix3,
+                translation,
+            });
         }
         Ok(FrameTransforms {
             frames,
-            root: lane(&root, 0),
+            root,
             angles: pose.angles.to_vec(),
             lengths: lengths.to_vec(),
         })
@@ -372,7 +446,10 @@ impl KinematicTree {
         out: &mut BatchPositions,
     ) -> Result<(), Error> {
         let (na, nl) = (self.n_angles(), self.n_lengths());
-        if moving.rows.len() != self.frame_count() || moving.n_angles != na {
+        if moving.rows.len() != self.frame_count()
+            || moving.n_angles != na
+            || moving.n_lengths != nl
+        {
             return Err(Error::TreeMismatch {
                 what: "moving frames",
             });
@@ -393,48 +470,119 @@ impl KinematicTree {
             });
         }
         for (pose, row) in angles.chunks_exact(na.max(1)).enumerate() {
-            for &angle in &moving.fixed_angles {
-                if row[angle].to_bits() != reference.angles[angle].to_bits() {
-                    return Err(Error::DiffersFromReference { pose, angle });
-                }
+            // A branch-free pass first (vectorised), the angle only on failure.
+            let same =
+                |(a, (r, &fixed)): (&f32, (&f32, &bool))| !fixed || a.to_bits() == r.to_bits();
+            let pairs = || {
+                row.iter()
+                    .zip(reference.angles.iter().zip(&moving.fixed_mask))
+            };
+            if !pairs().fold(true, |acc, p| acc & same(p)) {
+                let angle = pairs().position(|p| !same(p)).unwrap_or_default();
+                return Err(Error::DiffersFromReference { pose, angle });
             }
         }
         if n == 0 || moving.frames.is_empty() {
             return Ok(());
         }
-        let root = splat(&reference.root);
-        let mut slots = [LaneAffine::IDENTITY; MAX_LIVE_TRANSFORMS];
+        let ctx = MovingRun {
+            ops: &moving.ops,
+            reference,
+            angles,
+            read_angles: &moving.read_angles,
+            na,
+            nl,
+        };
+        // As few slots set up per call as the moving frames need.
+        match moving.slot_count {
+            0..=2 => ctx.run::<2>(out),
+            3..=4 => ctx.run::<4>(out),
+            5..=8 => ctx.run::<8>(out),
+            _ => ctx.run::<MAX_LIVE_TRANSFORMS>(out),
+        }
+        Ok(())
+    }
+}
+
+/// The inputs of one [`KinematicTree::fk_batch_moving`] call, checked.
+struct MovingRun<'a> {
+    ops: &'a [MovingOp],
+    reference: &'a FrameTransforms,
+    angles: &'a [f32],
+    read_angles: &'a [usize],
+    na: usize,
+    nl: usize,
+}
+
+impl MovingRun<'_> {
+    /// The moving frames' origins into `out`, with `N` slots (at least the
+    /// ops' slot count).
+    fn run<const N: usize>(&self, out: &mut BatchPositions) {
+        let n = out.n_poses();
+        let root = splat(&self.reference.root);
+        let mut slots = [LaneAffine::IDENTITY; N];
         let mut leaf = LaneAffine::IDENTITY;
         let mut g = Group {
             angles: [ZERO; MAX_TRANSPOSED_ANGLES],
-            transposed: na <= MAX_TRANSPOSED_ANGLES,
+            transposed: self.na <= MAX_TRANSPOSED_ANGLES,
             idx: [0; LANES],
-            all_angles: angles,
-            n_angles: na,
-            lengths: BatchLengths::Shared(&reference.lengths),
-            n_lengths: nl,
+            all_angles: self.angles,
+            n_angles: self.na,
+            lengths: BatchLengths::Shared(&self.reference.lengths),
+            n_lengths: self.nl,
         };
         let (x, y, z) = out.as_mut_slices();
         for start in (0..n).step_by(LANES) {
             let valid = (n - start).min(LANES);
             let idx: [usize; LANES] = std::array::from_fn(|i| start + i.min(valid - 1));
-            load_angles(&mut g, idx, &moving.read_angles);
-            for (row, (&f, &load)) in moving.frames.iter().zip(&moving.loads).enumerate() {
-                let c = &self.compiled[f];
-                // A subtree's first frame: its parent's slot gets the
-                // reference's transform. In the whole tree's pass that slot
-                // holds the parent from the parent to its last child, so no
-                // frame between them, moving or not, writes it.
-                if let (Some(p), Src::Slot(s)) = (load, c.src) {
-                    slots[s] = splat(&reference.frames[p]);
+            load_angles(&mut g, idx, self.read_angles);
+            for (row, op) in self.ops.iter().enumerate() {
+                // A subtree's first frame starts from the reference's
+                // transform of its parent.
+                if let (Some(p), Src::Slot(s)) = (op.load, op.frame.src) {
+                    slots[s] = splat(&self.reference.frames[p]);
                 }
-                let t = frame_lanes(c, &root, &mut slots, &mut leaf, &g);
+                let t = frame_lanes(&op.frame, &root, &mut slots, &mut leaf, &g);
                 let at = row * n + start;
                 write_lanes(x, at, &t[0], valid);
                 write_lanes(y, at, &t[1], valid);
                 write_lanes(z, at, &t[2], valid);
             }
         }
-        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::{DhRow, FrameSpec, HumanModel, KinematicTree, Param};
+
+    #[test]
+    fn slots_are_numbered_among_the_moving_frames() {
+        let model = HumanModel::new();
+        let tree = model.tree();
+        // A limb is a chain under a base that does not move: the base's
+        // transform and one frame at a time.
+        for first in [0, 4, 12, 16] {
+            let m = tree
+                .moving_frames(&[first, first + 1, first + 2, first + 3])
+                .unwrap();
+            assert_eq!(m.slot_count, 2);
+            assert_eq!(m.ops.iter().filter(|op| op.load.is_some()).count(), 1);
+        }
+        // Every frame of a chain waiting for a leaf child: all live at once.
+        let mut frames: Vec<FrameSpec> = (0..12usize)
+            .map(|i| {
+                let row = DhRow::revolute(0, 1.0, 0.0, Param::ZERO, Param::length(0), 0.5);
+                FrameSpec::dh(i.checked_sub(1), row)
+            })
+            .collect();
+        for i in (0..12).rev() {
+            let row = DhRow::revolute(0, 1.0, 0.0, Param::ZERO, Param::length(0), 0.5);
+            frames.push(FrameSpec::dh(Some(i), row));
+        }
+        let tree = KinematicTree::new(frames, 1, 1).unwrap();
+        let m = tree.moving_frames(&[0]).unwrap();
+        assert!(m.slot_count > 8, "{}", m.slot_count);
+        assert!(m.ops.iter().all(|op| op.load.is_none()));
     }
 }

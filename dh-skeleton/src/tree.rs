@@ -20,7 +20,9 @@ use crate::spec::{FrameKind, FrameSpec, Param};
 /// [`fk_reference`](Self::fk_reference) (f64, nalgebra, the eq. 19 matrices
 /// multiplied as written), [`fk_fast`](Self::fk_fast) (f32, glam) and
 /// [`fk_batch`](Self::fk_batch) (f32, many poses at once in
-/// structure-of-arrays form).
+/// structure-of-arrays form). For poses that differ from a reference pose
+/// only in some angles, [`fk_batch_moving`](Self::fk_batch_moving) computes
+/// only the frames that depend on them, bit for bit as `fk_batch` does.
 #[derive(Debug, Clone)]
 pub struct KinematicTree {
     frames: Vec<FrameSpec>,

@@ -275,3 +275,44 @@ fn a_subtree_at_the_root_starts_from_the_reference_root() {
     // Angle 1 drives frame 1 (moving) and frame 3 (not): it must stay fixed.
     assert_eq!(moving.fixed_angles(), &[1, 2]);
 }
+
+/// A chain whose every frame keeps a leaf child for later: more transforms
+/// live at once than the small slot buffers hold.
+#[test]
+fn many_live_transforms_take_the_large_buffer() {
+    use dh_skeleton::{DhRow, FrameSpec, Param};
+    let depth = 12;
+    let mut frames = Vec::new();
+    for i in 0..depth {
+        let alpha = [0.4, std::f64::consts::FRAC_PI_2, -1.1][i % 3];
+        let row = DhRow::revolute(i % 3, 1.0, 0.2, Param::length(0), Param::length(1), alpha);
+        frames.push(FrameSpec::dh(i.checked_sub(1), row));
+    }
+    for i in (0..depth).rev() {
+        let row = DhRow::revolute(3, -1.0, 0.1, Param::length(1), Param::Const(0.05), 0.3);
+        frames.push(FrameSpec::dh(Some(i), row));
+    }
+    let tree = KinematicTree::new(frames, 4, 2).unwrap();
+    let q = [0.2f32, -0.4, 0.9, 1.3];
+    let l = [0.3f32, 0.2];
+    let root = RootPose {
+        translation: [0.0, 0.3, 1.5],
+        rotation: [-0.2, 0.5, 0.1],
+    };
+    for set in [&[0usize][..], &[1], &[2, 3], &[3]] {
+        for n in [3, 8, 19] {
+            check_against_whole_batch(
+                &tree,
+                set,
+                &q,
+                &l,
+                &root,
+                (RootMode::PerPose, false),
+                n,
+                &mut sequence(n as u32),
+            )
+            .unwrap();
+        }
+    }
+    assert_eq!(tree.moving_frames(&[0]).unwrap().frame_count(), 2 * depth);
+}
