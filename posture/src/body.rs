@@ -12,6 +12,10 @@
 use dh_skeleton::{BatchLengths, BatchPositions, BatchRoots, HumanModel, Joint, PoseBatch};
 use glam::{Affine3A, Mat3, Vec3, Vec3A};
 
+mod partial;
+
+pub use partial::PartialPose;
+
 /// Number of angles of the human model.
 pub const N_ANGLES: usize = HumanModel::N_ANGLES;
 /// Number of link lengths of the human model.
@@ -83,13 +87,16 @@ pub struct Link {
     pub kind: LinkKind,
 }
 
-/// Reusable buffers of [`BodyModel::points_batch`].
+/// Reusable buffers of [`BodyModel::points_batch`] and
+/// [`BodyModel::points_batch_partial`].
 #[derive(Debug, Clone)]
 pub struct PointsBatch {
     angles: Vec<f32>,
     lengths: Vec<f32>,
     roots: Vec<Affine3A>,
     fk: BatchPositions,
+    /// The moving frames' output of `points_batch_partial`.
+    moving: BatchPositions,
 }
 
 impl Default for PointsBatch {
@@ -99,6 +106,7 @@ impl Default for PointsBatch {
             lengths: Vec::new(),
             roots: Vec::new(),
             fk: BatchPositions::new(0, 0),
+            moving: BatchPositions::new(0, 0),
         }
     }
 }
@@ -532,26 +540,8 @@ impl BodyModel {
     fn finish_points(&self, tf: &Affine3A, points: &mut [Vec3]) {
         self.inset_ribs(points);
         let e = self.first_extra;
-        let forward = tf.matrix3 * glam::Vec3A::X;
-        let forward = Vec3::from(forward);
-        let jp = |jt: Joint| points[jt.index()];
-        let hand = |wrist: Joint, elbow: Joint| {
-            let w = jp(wrist);
-            w + (w - jp(elbow)) * HAND_PER_FOREARM
-        };
-        let toe = |ankle: Joint, knee: Joint| {
-            let a = jp(ankle);
-            let shank = a - jp(knee);
-            let s = shank.normalize_or(Vec3::NEG_Z);
-            let f = (forward - s * forward.dot(s)).normalize_or(forward);
-            a + f * (shank.length() * FOOT_PER_SHANK) + s * (shank.length() * 0.12)
-        };
-        let extra = [
-            hand(Joint::LeftHand, Joint::LeftElbow),
-            hand(Joint::RightHand, Joint::RightElbow),
-            toe(Joint::LeftFoot, Joint::LeftKnee),
-            toe(Joint::RightFoot, Joint::RightKnee),
-        ];
+        let forward = forward_of(tf);
+        let extra: [Vec3; 4] = std::array::from_fn(|k| extremity(k, forward, points));
         points[e..e + 4].copy_from_slice(&extra);
     }
 
@@ -569,6 +559,36 @@ impl BodyModel {
         let mut out = [Vec3::ZERO; 16];
         out.copy_from_slice(&pts[..16]);
         out
+    }
+}
+
+/// The end and middle joints each extremity point extends (see
+/// [`BodyModel::extremity_point`]): wrist and elbow, ankle and knee.
+const EXTREMITY_JOINTS: [(Joint, Joint); 4] = [
+    (Joint::LeftHand, Joint::LeftElbow),
+    (Joint::RightHand, Joint::RightElbow),
+    (Joint::LeftFoot, Joint::LeftKnee),
+    (Joint::RightFoot, Joint::RightKnee),
+];
+
+/// The body's forward direction (camera frame) for root transform `tf`.
+fn forward_of(tf: &Affine3A) -> Vec3 {
+    Vec3::from(tf.matrix3 * glam::Vec3A::X)
+}
+
+/// Extremity `k` (0, 1 fingertips, 2, 3 toes) from the joints in `points`
+/// and the body's `forward`: the hand continues the forearm, the foot
+/// points forward of the shank.
+fn extremity(k: usize, forward: Vec3, points: &[Vec3]) -> Vec3 {
+    let (end, middle) = EXTREMITY_JOINTS[k];
+    let (a, b) = (points[end.index()], points[middle.index()]);
+    if k < 2 {
+        a + (a - b) * HAND_PER_FOREARM
+    } else {
+        let shank = a - b;
+        let s = shank.normalize_or(Vec3::NEG_Z);
+        let f = (forward - s * forward.dot(s)).normalize_or(forward);
+        a + f * (shank.length() * FOOT_PER_SHANK) + s * (shank.length() * 0.12)
     }
 }
 
