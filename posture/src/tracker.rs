@@ -29,7 +29,7 @@ use pso::{Bounds, Init, Problem, Pso, PsoParams};
 use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;
 
-use crate::body::{BodyModel, PointsBatch, N_ANGLES, N_LENGTHS, N_ROOT};
+use crate::body::{BodyModel, PartialPose, PointsBatch, N_ANGLES, N_LENGTHS, N_ROOT};
 use crate::fitness::{
     cost, cost_below, cost_partial_below, Abandon, Evidence, FitnessForm, FitnessParams,
     PartialBase, Scratch,
@@ -441,6 +441,32 @@ struct PoseProblem<'a> {
     partial: Option<PartialBase>,
     /// The motion prior, when the stage has one.
     prior: Option<MotionPrior>,
+    /// The forward kinematics of the batched evaluation.
+    limb_fk: LimbFk,
+}
+
+/// How [`PoseProblem`]'s batched evaluation computes the fitted points.
+#[derive(Debug, Clone)]
+enum LimbFk {
+    /// The whole body ([`BodyModel::points_batch`]): the free entries are
+    /// not only one limb's angles (or its template could not be prepared).
+    Whole,
+    /// Only limb `LIMBS[.0]`'s angles are free; its template is prepared at
+    /// the first batched evaluation.
+    Limb(usize),
+    /// Only the limb's frames ([`BodyModel::points_batch_partial`]), the
+    /// rest from the template.
+    Ready(Box<PartialPose>),
+}
+
+impl LimbFk {
+    /// The limb whose angles are all of the free entries `free`, if any.
+    fn of(free: &[Vec<usize>]) -> Self {
+        let limb = LIMBS
+            .iter()
+            .position(|limb| !free.is_empty() && free.iter().flatten().all(|i| limb.contains(i)));
+        limb.map_or(LimbFk::Whole, LimbFk::Limb)
+    }
 }
 
 /// A Gaussian prior on the change from a stage's starting point (see
@@ -493,6 +519,7 @@ impl<'a> PoseProblem<'a> {
             batch: BatchScratch::default(),
             partial,
             prior,
+            limb_fk: LimbFk::of(free),
         }
     }
 }
@@ -511,6 +538,17 @@ impl PoseProblem<'_> {
         self.body
             .points(&q, &lengths, &root, &mut self.fk, &mut self.points);
         self.score(None, x, limit)
+    }
+
+    /// Prepares the template of a limb stage (see [`LimbFk`]) once.
+    fn prepare_limb(&mut self) {
+        if let LimbFk::Limb(li) = self.limb_fk {
+            let (q, root, lengths) = split(&self.template, &self.base_lengths);
+            self.limb_fk = match self.body.partial_pose(&LIMBS[li], &q, &lengths, &root) {
+                Ok(p) => LimbFk::Ready(Box::new(p)),
+                Err(_) => LimbFk::Whole,
+            };
+        }
     }
 
     /// The full parameter vector of the free entries `x`.
@@ -598,19 +636,31 @@ impl Problem for PoseProblem<'_> {
 
     fn cost_batch_below(&mut self, positions: &[f64], limits: &[f64], costs: &mut [f64]) {
         let d = self.free.len();
+        self.prepare_limb();
         // The whole swarm's forward kinematics at once (the batched FK).
         let mut b = std::mem::take(&mut self.batch);
         b.angles.clear();
         b.lengths.clear();
         b.roots.clear();
-        for x in positions.chunks_exact(d) {
-            let (q, root, lengths) = split(&self.full(x), &self.base_lengths);
-            b.angles.push(q);
-            b.lengths.push(lengths);
-            b.roots.push(root);
+        if let LimbFk::Ready(partial) = &self.limb_fk {
+            // Only the limb's angles differ from the template: only its
+            // frames are computed, bit for bit as the whole FK would.
+            for x in positions.chunks_exact(d) {
+                let (q, _, _) = split(&self.full(x), &self.base_lengths);
+                b.angles.push(q);
+            }
+            self.body
+                .points_batch_partial(partial, &b.angles, &mut b.fk, &mut b.points);
+        } else {
+            for x in positions.chunks_exact(d) {
+                let (q, root, lengths) = split(&self.full(x), &self.base_lengths);
+                b.angles.push(q);
+                b.lengths.push(lengths);
+                b.roots.push(root);
+            }
+            self.body
+                .points_batch(&b.angles, &b.lengths, &b.roots, &mut b.fk, &mut b.points);
         }
-        self.body
-            .points_batch(&b.angles, &b.lengths, &b.roots, &mut b.fk, &mut b.points);
         self.batch = b;
         for (i, ((x, c), &limit)) in positions
             .chunks_exact(d)
