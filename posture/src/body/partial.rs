@@ -18,7 +18,8 @@ use crate::{Error, Joint};
 
 /// A template pose prepared for [`BodyModel::points_batch_partial`]: its
 /// frames, its fitted points and which of them move when only the given
-/// angles change. Made by [`BodyModel::partial_pose`].
+/// angles change. Made by [`BodyModel::partial_pose`], for that body (its
+/// base orientation is in the template's root).
 #[derive(Debug, Clone)]
 pub struct PartialPose {
     moving: MovingFrames,
