@@ -125,11 +125,17 @@ impl Components {
                 // only at the image border, the interior uses fixed offsets
                 let (u, v) = (i % width, i / width);
                 if u > 0 && v > 0 && u + 1 < width && v + 1 < height {
-                    let offsets = [i - width - 1, i - width, i - width + 1, i - 1, i + 1];
-                    let below = [i + width - 1, i + width, i + width + 1];
-                    for j in offsets.into_iter().chain(below) {
-                        self.visit(j, zi, next, z, params);
-                    }
+                    // Written out: a loop over the eight offsets kept an
+                    // iterator's state in the innermost loop.
+                    let (up, down) = (i - width, i + width);
+                    self.visit(up - 1, zi, next, z, params);
+                    self.visit(up, zi, next, z, params);
+                    self.visit(up + 1, zi, next, z, params);
+                    self.visit(i - 1, zi, next, z, params);
+                    self.visit(i + 1, zi, next, z, params);
+                    self.visit(down - 1, zi, next, z, params);
+                    self.visit(down, zi, next, z, params);
+                    self.visit(down + 1, zi, next, z, params);
                 } else {
                     for nv in v.saturating_sub(1)..=(v + 1).min(height - 1) {
                         for nu in u.saturating_sub(1)..=(u + 1).min(width - 1) {

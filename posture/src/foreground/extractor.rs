@@ -246,23 +246,24 @@ impl ForegroundExtractor {
             &mut self.filtered,
             &mut self.scratch,
         );
-        for (m, &z) in self.filtered.iter_mut().zip(&self.z) {
-            *m &= z > 0.0;
-        }
-
-        // 3. floor removal
-        if let Some(plane) = floor {
-            for v in 0..h {
-                let ry = self.ray_y[v];
-                for u in 0..w {
-                    let i = v * w + u;
-                    if self.filtered[i] {
-                        let z = self.z[i];
-                        let q = Vec3::new(self.ray_x[u] * z, ry * z, z);
-                        if plane.height(q) < p.floor_margin {
-                            self.filtered[i] = false;
-                        }
+        // 3. floor removal, in the same pass (without branches: every
+        // pixel's height is computed, the mask only keeps or drops it)
+        match floor {
+            Some(plane) => {
+                let rows = self
+                    .filtered
+                    .chunks_exact_mut(w)
+                    .zip(self.z.chunks_exact(w));
+                for ((m, z), &ry) in rows.zip(&self.ray_y) {
+                    for ((m, &z), &rx) in m.iter_mut().zip(z).zip(&self.ray_x) {
+                        let below = plane.height(Vec3::new(rx * z, ry * z, z)) < p.floor_margin;
+                        *m = *m && z > 0.0 && !below;
                     }
+                }
+            }
+            None => {
+                for (m, &z) in self.filtered.iter_mut().zip(&self.z) {
+                    *m &= z > 0.0;
                 }
             }
         }
