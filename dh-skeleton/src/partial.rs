@@ -462,7 +462,13 @@ impl KinematicTree {
         }
         let n = out.n_poses();
         check_len("output", moving.frame_count(), out.n_frames())?;
-        check_len("angles", n * na, angles.len())?;
+        // (`n * na` cannot overflow for angles that exist; a product past
+        // usize is a wrong length too.)
+        check_len(
+            "angles",
+            n.checked_mul(na).unwrap_or(usize::MAX),
+            angles.len(),
+        )?;
         if let Some(index) = first_non_finite(angles) {
             return Err(Error::NonFiniteInput {
                 what: "angles",

@@ -347,8 +347,11 @@ impl Silhouette {
     /// hold the grid and one spare cell (a read of two neighbouring cells
     /// may reach one past the last), and the cell indices fit in `i32`
     /// (grids beyond that, over a billion cells, take the other path).
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     fn vector_readable(&self) -> bool {
         self.projection.is_some()
+            && self.width > 0
+            && self.height > 0
             && self.cells.len() <= (i32::MAX / 2) as usize
             && self.cells.len() == self.width * self.height + 1
     }
@@ -356,6 +359,7 @@ impl Silhouette {
     /// [`Silhouette::penalty_sum`], by [`Silhouette::penalty_sum_avx2`]
     /// when `vector` and the CPU has AVX2, else by the portable loop.
     #[inline(always)]
+    #[cfg_attr(not(target_arch = "x86_64"), allow(unused_variables))]
     fn penalty_sum_with(&self, s: &SampleLanes, n: usize, inv_scale: f32, vector: bool) -> f32 {
         #[cfg(target_arch = "x86_64")]
         if vector && self.vector_readable() && std::arch::is_x86_feature_detected!("avx2") {
@@ -836,7 +840,8 @@ impl Evidence {
     pub fn centroid(&self) -> Option<Vec3> {
         let n = self.node_count();
         (n > 0).then(|| {
-            // In input order, like every sum over the nodes.
+            // In input order (as the literal term; the node term sums in
+            // stored order).
             let s = |v: &[f32]| self.pos.iter().map(|&k| v[k as usize]).sum::<f32>() / n as f32;
             Vec3::new(s(&self.xs), s(&self.ys), s(&self.zs))
         })
@@ -1519,7 +1524,8 @@ fn nearest_cylinder(segs: &Segments, ev: &Evidence, init: Option<&[f32]>, best: 
     if std::arch::is_x86_feature_detected!("avx2") {
         #[allow(unsafe_code)]
         // SAFETY: the CPU reported AVX2, all that `nearest_cylinder_avx2`
-        // requires; its body is safe code.
+        // requires; its only other unsafe operations are loads of whole
+        // `[f32; 8]` arrays.
         unsafe {
             nearest_cylinder_avx2(segs, ev, init, best);
         }
@@ -2296,7 +2302,7 @@ mod tests {
                 .collect();
             // Now and then a link of length 0, or a NaN point.
             match round % 5 {
-                0 => points[3] = points[body.links()[0].to],
+                0 => points[body.links()[0].from] = points[body.links()[0].to],
                 1 => points[7] = Vec3::NAN,
                 _ => {}
             }

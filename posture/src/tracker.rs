@@ -1689,3 +1689,27 @@ impl Tracker {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_a_stage_over_one_limbs_angles_takes_the_limb_fk() {
+        let groups = |idx: &[usize]| idx.iter().map(|&i| vec![i]).collect::<Vec<_>>();
+        for (li, limb) in LIMBS.iter().enumerate() {
+            assert!(matches!(LimbFk::of(&groups(limb)), LimbFk::Limb(l) if l == li));
+            // part of a limb too
+            assert!(matches!(LimbFk::of(&groups(&limb[..2])), LimbFk::Limb(l) if l == li));
+        }
+        let whole = |idx: &[usize]| matches!(LimbFk::of(&groups(idx)), LimbFk::Whole);
+        // two limbs, a limb with the root or a length scale, the trunk
+        // stage, nothing free
+        assert!(whole(&[LIMBS[0][0], LIMBS[1][0]]));
+        assert!(whole(&[LIMBS[2][0], ROOT]));
+        assert!(whole(&[LIMBS[3][1], SCALES]));
+        let trunk: Vec<usize> = (ROOT..SCALES).chain(8..12).collect();
+        assert!(whole(&trunk));
+        assert!(whole(&[]));
+    }
+}

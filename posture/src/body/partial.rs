@@ -123,8 +123,9 @@ impl BodyModel {
     /// that depend on a moving point recomputed. Pose `i`'s fitted points go
     /// to `points[i * point_count ..]` (resized to hold them all). The
     /// points equal `points_batch`'s bit for bit (tested). If a pose differs
-    /// from the template in another angle that moves a frame, or has a
-    /// non-finite angle, every pose is computed whole, one at a time, as
+    /// from the template in an angle that drives a frame the moving angles
+    /// do not move (see `MovingFrames::fixed_angles`), or has a non-finite
+    /// angle, every pose is computed whole, one at a time, as
     /// `points_batch` does for non-finite input (the same points).
     ///
     /// [`KinematicTree::fk_batch_moving`]: dh_skeleton::KinematicTree::fk_batch_moving
