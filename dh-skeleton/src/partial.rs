@@ -464,11 +464,7 @@ impl KinematicTree {
         check_len("output", moving.frame_count(), out.n_frames())?;
         // (`n * na` cannot overflow for angles that exist; a product past
         // usize is a wrong length too.)
-        check_len(
-            "angles",
-            n.checked_mul(na).unwrap_or(usize::MAX),
-            angles.len(),
-        )?;
+        check_len("angles", n.saturating_mul(na), angles.len())?;
         if let Some(index) = first_non_finite(angles) {
             return Err(Error::NonFiniteInput {
                 what: "angles",
