@@ -996,20 +996,17 @@ impl Segment {
     /// [`Segment::score_distance`] on plain components, written so that
     /// the node loop vectorises: comparisons rather than `f32::clamp` and
     /// `f32::min` (no NaN handling; node positions are checked finite).
+    /// The clamp of `t` is a vector maximum and minimum, which turn a NaN
+    /// `t` into 0; `t` is NaN only when the segment is (a NaN pose), and
+    /// then `r2` is NaN and the node `OUTSIDE` either way.
     #[inline(always)]
-    #[allow(clippy::manual_clamp)] // f32::clamp's NaN rule costs the vector loop
     fn surface_distance(&self, x: f32, y: f32, z: f32) -> f32 {
         let px = x - self.a.x;
         let py = y - self.a.y;
         let pz = z - self.a.z;
         let t = (px * self.ab.x + py * self.ab.y + pz * self.ab.z) * self.inv_len2;
-        let t = if t < 0.0 {
-            0.0
-        } else if t > 1.0 {
-            1.0
-        } else {
-            t
-        };
+        let t = if t > 0.0 { t } else { 0.0 };
+        let t = if t < 1.0 { t } else { 1.0 };
         let dx = px - t * self.ab.x;
         let dy = py - t * self.ab.y;
         let dz = pz - t * self.ab.z;
