@@ -1061,6 +1061,54 @@ impl SegmentGroup {
         }
     }
 
+    /// [`Segment::merge_into`] for entry `k` (below 8) on one block's
+    /// coordinates `p` and distances `d`, on AVX2 vectors: the operations of
+    /// [`Segment::surface_distance`] in its order (no fused multiply-add;
+    /// the vector maximum, minimum and blend pick as its comparisons do),
+    /// the entry's fields broadcast straight from the group.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[allow(unsafe_code)]
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    unsafe fn merge_avx2(
+        &self,
+        k: usize,
+        p: [std::arch::x86_64::__m256; 3],
+        d: std::arch::x86_64::__m256,
+    ) -> std::arch::x86_64::__m256 {
+        use std::arch::x86_64::{
+            _mm256_add_ps, _mm256_and_ps, _mm256_blendv_ps, _mm256_broadcast_ss,
+            _mm256_castsi256_ps, _mm256_cmp_ps, _mm256_max_ps, _mm256_min_ps, _mm256_mul_ps,
+            _mm256_set1_epi32, _mm256_set1_ps, _mm256_setzero_ps, _mm256_sqrt_ps, _mm256_sub_ps,
+            _CMP_LE_OQ,
+        };
+        let pa: [_; 3] =
+            std::array::from_fn(|c| _mm256_sub_ps(p[c], _mm256_broadcast_ss(&self.a[c][k])));
+        let ab: [_; 3] = std::array::from_fn(|c| _mm256_broadcast_ss(&self.ab[c][k]));
+        let dot = _mm256_add_ps(
+            _mm256_add_ps(_mm256_mul_ps(pa[0], ab[0]), _mm256_mul_ps(pa[1], ab[1])),
+            _mm256_mul_ps(pa[2], ab[2]),
+        );
+        let t = _mm256_mul_ps(dot, _mm256_broadcast_ss(&self.inv_len2[k]));
+        let t = _mm256_min_ps(_mm256_max_ps(t, _mm256_setzero_ps()), _mm256_set1_ps(1.0));
+        let r: [_; 3] = std::array::from_fn(|c| _mm256_sub_ps(pa[c], _mm256_mul_ps(t, ab[c])));
+        let r2 = _mm256_add_ps(
+            _mm256_add_ps(_mm256_mul_ps(r[0], r[0]), _mm256_mul_ps(r[1], r[1])),
+            _mm256_mul_ps(r[2], r[2]),
+        );
+        let abs = _mm256_castsi256_ps(_mm256_set1_epi32(i32::MAX));
+        let e = _mm256_and_ps(
+            _mm256_sub_ps(_mm256_sqrt_ps(r2), _mm256_broadcast_ss(&self.rho[k])),
+            abs,
+        );
+        let within = _mm256_cmp_ps::<_CMP_LE_OQ>(r2, _mm256_broadcast_ss(&self.reach2[k]));
+        let e = _mm256_blendv_ps(_mm256_set1_ps(OUTSIDE), e, within);
+        _mm256_min_ps(e, d)
+    }
+
     /// Sets entry `k` (below 8).
     #[inline(always)]
     fn set(&mut self, k: usize, s: &Segment) {
@@ -1538,8 +1586,10 @@ fn nearest_cylinder(segs: &Segments, ev: &Evidence, init: Option<&[f32]>, best: 
 /// block against a group's eight reach boxes at once (the portable loop
 /// tests them one at a time, with a branch each), then visits the
 /// cylinders that may touch the block in the same order: the minima, and
-/// so the results, are the same. Fewer cylinders (a limb's) take the
-/// portable loop, faster for them.
+/// so the results, are the same. Fewer cylinders (a limb's) are tested one
+/// at a time, as the portable loop does, which is faster for them. The
+/// hits run [`SegmentGroup::merge_avx2`] on the block's coordinates,
+/// loaded once a block.
 ///
 /// # Safety
 /// The CPU must support AVX2.
@@ -1553,17 +1603,38 @@ unsafe fn nearest_cylinder_avx2(
     best: &mut [f32],
 ) {
     use std::arch::x86_64::{
-        _mm256_cmp_ps, _mm256_loadu_ps, _mm256_movemask_ps, _mm256_or_ps, _mm256_set1_ps,
-        _CMP_GT_OQ, _CMP_LT_OQ,
+        __m256, _mm256_cmp_ps, _mm256_loadu_ps, _mm256_movemask_ps, _mm256_or_ps, _mm256_set1_ps,
+        _mm256_storeu_ps, _CMP_GT_OQ, _CMP_LT_OQ,
     };
-    if segs.len() < 8 {
-        nearest_cylinder_portable(segs, ev, init, best);
-        return;
-    }
     // SAFETY: each array holds 8 floats.
     let load = |a: &[f32; 8]| unsafe { _mm256_loadu_ps(a.as_ptr()) };
+    let lanes = |v: &[f32]| -> __m256 {
+        debug_assert_eq!(v.len(), BLOCK);
+        // SAFETY: the evidence's arrays hold whole blocks of `BLOCK` = 8.
+        unsafe { _mm256_loadu_ps(v.as_ptr()) }
+    };
+    if segs.len() < 8 {
+        // A few cylinders (a limb's): each block against each reach box in
+        // turn, as the portable loop, the hits on vectors.
+        for (k, (b, (((xs, ys), zs), best))) in node_blocks(ev, best).enumerate() {
+            let start = block_start(init, k);
+            let mut d = load(&start);
+            let p = [lanes(xs), lanes(ys), lanes(zs)];
+            for i in 0..segs.len() {
+                let g = &segs.groups[i / 8];
+                if !g.get(i % 8).misses(b) {
+                    d = g.merge_avx2(i % 8, p, d);
+                }
+            }
+            // SAFETY: `best` is one block of `BLOCK` = 8 floats.
+            unsafe { _mm256_storeu_ps(best.as_mut_ptr(), d) };
+        }
+        return;
+    }
     for (k, (b, (((xs, ys), zs), best))) in node_blocks(ev, best).enumerate() {
-        let mut d = block_start(init, k);
+        let start = block_start(init, k);
+        let mut d = load(&start);
+        let (x, y, z) = (lanes(xs), lanes(ys), lanes(zs));
         let (blx, bly, blz) = (
             _mm256_set1_ps(b.lo.x),
             _mm256_set1_ps(b.lo.y),
@@ -1597,10 +1668,11 @@ unsafe fn nearest_cylinder_avx2(
             while hits != 0 {
                 let k = hits.trailing_zeros() as usize;
                 hits &= hits - 1;
-                g.get(k).merge_into(xs, ys, zs, &mut d);
+                d = g.merge_avx2(k, [x, y, z], d);
             }
         }
-        best.copy_from_slice(&d);
+        // SAFETY: `best` is one block of `BLOCK` = 8 floats.
+        unsafe { _mm256_storeu_ps(best.as_mut_ptr(), d) };
     }
 }
 
