@@ -1500,9 +1500,12 @@ unsafe fn fill_segments_avx2(
     out: &mut Segments,
 ) {
     use std::arch::x86_64::{
-        __m256, _mm256_add_ps, _mm256_div_ps, _mm256_loadu_ps, _mm256_max_ps, _mm256_min_ps,
-        _mm256_mul_ps, _mm256_set1_ps, _mm256_storeu_ps, _mm256_sub_ps,
+        __m256, _mm256_add_ps, _mm256_blendv_ps, _mm256_castsi256_ps, _mm256_cmpgt_epi32,
+        _mm256_div_ps, _mm256_loadu_ps, _mm256_max_ps, _mm256_min_ps, _mm256_mul_ps,
+        _mm256_set1_epi32, _mm256_set1_ps, _mm256_setr_epi32, _mm256_storeu_ps, _mm256_sub_ps,
     };
+    // As `link_radius`.
+    let surface = matches!(params.form, FitnessForm::Surface);
     // The groups are overwritten in place (no copies of whole groups).
     out.groups
         .resize(links.len().div_ceil(8), SegmentGroup::EMPTY);
@@ -1513,15 +1516,29 @@ unsafe fn fill_segments_avx2(
         let mut rho = [0.0f32; 8];
         for (k, l) in chunk.iter().enumerate() {
             let (p, q) = (points[l.from], points[l.to]);
-            for axis in 0..3 {
-                a[axis][k] = p[axis];
-                to[axis][k] = q[axis];
-            }
-            rho[k] = link_radius(params, l, body_height);
+            (a[0][k], a[1][k], a[2][k]) = (p.x, p.y, p.z);
+            (to[0][k], to[1][k], to[2][k]) = (q.x, q.y, q.z);
+            rho[k] = if surface {
+                l.kind.radius_ratio() * body_height
+            } else {
+                0.0
+            };
         }
         // SAFETY (every load and store): each array holds 8 floats.
         let ld = |v: &[f32; 8]| unsafe { _mm256_loadu_ps(v.as_ptr()) };
-        let st = |dst: &mut [f32; 8], v: __m256| unsafe { _mm256_storeu_ps(dst.as_mut_ptr(), v) };
+        // The spare entries (past the chunk) are those of an empty group:
+        // each vector is blended with it before it is stored.
+        let valid = _mm256_cmpgt_epi32(
+            _mm256_set1_epi32(chunk.len() as i32),
+            _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7),
+        );
+        let valid = _mm256_castsi256_ps(valid);
+        let put = |dst: &mut [f32; 8], v: __m256, spare: f32| {
+            let v = _mm256_blendv_ps(_mm256_set1_ps(spare), v, valid);
+            // SAFETY: `dst` holds 8 floats.
+            unsafe { _mm256_storeu_ps(dst.as_mut_ptr(), v) }
+        };
+        let st = |dst: &mut [f32; 8], v: __m256| put(dst, v, 0.0);
         let av: [__m256; 3] = std::array::from_fn(|k| ld(&a[k]));
         let ab: [__m256; 3] = std::array::from_fn(|k| _mm256_sub_ps(ld(&to[k]), av[k]));
         let rho_v = ld(&rho);
@@ -1547,12 +1564,10 @@ unsafe fn fill_segments_avx2(
             let b = _mm256_add_ps(av[k], ab[k]);
             st(&mut g.a[k], av[k]);
             st(&mut g.ab[k], ab[k]);
-            st(&mut g.lo[k], _mm256_sub_ps(_mm256_min_ps(av[k], b), pad));
-            st(&mut g.hi[k], _mm256_add_ps(_mm256_max_ps(av[k], b), pad));
-        }
-        // The spare entries: empty boxes.
-        for k in chunk.len()..8 {
-            g.set(k, &SegmentGroup::EMPTY.get(k));
+            let lo = _mm256_sub_ps(_mm256_min_ps(av[k], b), pad);
+            put(&mut g.lo[k], lo, f32::INFINITY);
+            let hi = _mm256_add_ps(_mm256_max_ps(av[k], b), pad);
+            put(&mut g.hi[k], hi, f32::NEG_INFINITY);
         }
     }
 }
