@@ -2050,7 +2050,114 @@ fn literal_term(params: &FitnessParams, points: &[Vec3], ev: &Evidence) -> f32 {
 /// that order (the coverage term of ERRATA 16 is their mean). After each
 /// batch of samples, `stop` sees the running sum; when it returns true the
 /// sum so far is returned, with the count of the links' samples begun.
+#[inline(always)]
 fn coverage_sums<'a>(
+    params: &FitnessParams,
+    links: impl Iterator<Item = &'a Link>,
+    body_height: f32,
+    points: &[Vec3],
+    ev: &Evidence,
+    stop: impl FnMut(f32) -> bool,
+) -> (f32, usize) {
+    #[cfg(target_arch = "x86_64")]
+    if params.samples_per_link <= LANES
+        && ev.silhouette.vector_readable()
+        && std::arch::is_x86_feature_detected!("avx2")
+    {
+        // SAFETY: the CPU reported AVX2, the grid is readable by vectors
+        // and a link's samples fit one vector (all checked just above).
+        #[allow(unsafe_code)]
+        return unsafe { coverage_sums_avx2(params, links, body_height, points, ev, stop) };
+    }
+    coverage_sums_portable(params, links, body_height, points, ev, stop)
+}
+
+/// [`coverage_sums_portable`] with each link's samples placed by one AVX2
+/// vector operation per coordinate (`a + ab t` as glam computes it, no
+/// fused multiply-add) into a staging area twice a batch long, and each
+/// full batch scored by [`Silhouette::penalty_sum_avx2`]: the same samples
+/// in the same batches, so the same sums bit for bit.
+///
+/// # Safety
+/// The CPU must support AVX2, `ev`'s silhouette must be
+/// [readable by vectors](Silhouette::vector_readable) and
+/// `params.samples_per_link` at most [`LANES`].
+#[cfg(target_arch = "x86_64")]
+#[allow(unsafe_code)]
+#[target_feature(enable = "avx2")]
+unsafe fn coverage_sums_avx2<'a>(
+    params: &FitnessParams,
+    links: impl Iterator<Item = &'a Link>,
+    body_height: f32,
+    points: &[Vec3],
+    ev: &Evidence,
+    mut stop: impl FnMut(f32) -> bool,
+) -> (f32, usize) {
+    use std::arch::x86_64::{
+        _mm256_add_ps, _mm256_loadu_ps, _mm256_mul_ps, _mm256_set1_ps, _mm256_storeu_ps,
+    };
+    let s = params.samples_per_link;
+    let inv_scale = 1.0 / params.coverage_scale;
+    let mut places = [0.0f32; LANES];
+    for (k, t) in places.iter_mut().enumerate().take(s) {
+        *t = (k as f32 + 0.5) / s as f32;
+    }
+    // SAFETY: `places` holds 8 floats.
+    let t = unsafe { _mm256_loadu_ps(places.as_ptr()) };
+    // Two batches long: a link's samples (at most a batch) start below one.
+    let mut x = [0.0f32; 2 * LANES];
+    let mut y = [0.0f32; 2 * LANES];
+    let mut z = [0.0f32; 2 * LANES];
+    let mut rho = [0.0f32; 2 * LANES];
+    let (mut sum, mut count, mut n) = (0.0f32, 0, 0);
+    for l in links {
+        count += s;
+        let a = points[l.from];
+        let ab = points[l.to] - a;
+        let r = l.kind.radius_ratio() * body_height;
+        let place =
+            |c: f32, d: f32| _mm256_add_ps(_mm256_set1_ps(c), _mm256_mul_ps(_mm256_set1_ps(d), t));
+        // SAFETY: `n < LANES`, so the 8 floats from `n` lie in each array.
+        unsafe {
+            _mm256_storeu_ps(x[n..].as_mut_ptr(), place(a.x, ab.x));
+            _mm256_storeu_ps(y[n..].as_mut_ptr(), place(a.y, ab.y));
+            _mm256_storeu_ps(z[n..].as_mut_ptr(), place(a.z, ab.z));
+            _mm256_storeu_ps(rho[n..].as_mut_ptr(), _mm256_set1_ps(r));
+        }
+        n += s;
+        if n >= LANES {
+            let mut lanes = SampleLanes::default();
+            lanes.x.copy_from_slice(&x[..LANES]);
+            lanes.y.copy_from_slice(&y[..LANES]);
+            lanes.z.copy_from_slice(&z[..LANES]);
+            lanes.rho.copy_from_slice(&rho[..LANES]);
+            // SAFETY: as this function's own contract.
+            sum += unsafe { ev.silhouette.penalty_sum_avx2(&lanes, LANES, inv_scale) };
+            n -= LANES;
+            x.copy_within(LANES.., 0);
+            y.copy_within(LANES.., 0);
+            z.copy_within(LANES.., 0);
+            rho.copy_within(LANES.., 0);
+            if stop(sum) {
+                return (sum, count);
+            }
+        }
+    }
+    if n > 0 {
+        let mut lanes = SampleLanes::default();
+        lanes.x.copy_from_slice(&x[..LANES]);
+        lanes.y.copy_from_slice(&y[..LANES]);
+        lanes.z.copy_from_slice(&z[..LANES]);
+        lanes.rho.copy_from_slice(&rho[..LANES]);
+        // SAFETY: as this function's own contract.
+        sum += unsafe { ev.silhouette.penalty_sum_avx2(&lanes, n, inv_scale) };
+    }
+    (sum, count)
+}
+
+/// [`coverage_sums`] one sample at a time.
+#[inline(always)]
+fn coverage_sums_portable<'a>(
     params: &FitnessParams,
     links: impl Iterator<Item = &'a Link>,
     body_height: f32,
@@ -2415,6 +2522,57 @@ mod tests {
                     for (f, p) in fast.groups.iter().zip(&portable.groups) {
                         assert_eq!(bits(f), bits(p), "round {round}");
                     }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn every_build_of_the_coverage_sums_agrees_bit_for_bit() {
+        use rand::{Rng, SeedableRng};
+        let (k, sil) = block_silhouette(12..31, 4..27);
+        let ev = Evidence::new(
+            &[Vec3::new(0.0, 0.0, 2.0)],
+            &[1],
+            NodeWeighting::Uniform,
+            Some(sil),
+        )
+        .unwrap();
+        let body = BodyModel::new(Vec3::NEG_Y);
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(21);
+        for round in 0..60 {
+            // Points over the image and beyond it, now and then behind the
+            // camera or NaN.
+            let points: Vec<Vec3> = (0..body.point_count())
+                .map(|i| match (round + i) % 23 {
+                    0 => Vec3::NAN,
+                    1 => Vec3::new(0.0, 0.0, -1.0),
+                    _ => k.back_project(
+                        rng.random_range(-10.0..50.0),
+                        rng.random_range(-10.0..40.0),
+                        rng.random_range(1.5..2.5),
+                    ),
+                })
+                .collect();
+            for samples in [1, 3, 5, 8, 9] {
+                let params = FitnessParams {
+                    samples_per_link: samples,
+                    ..FitnessParams::default()
+                };
+                // never stopping, and stopping once the sum passes a limit
+                for limit in [f32::INFINITY, 2.0, 20.0] {
+                    let run = |portable: bool| {
+                        let stop = |sum: f32| sum >= limit;
+                        let links = body.links().iter();
+                        if portable {
+                            coverage_sums_portable(&params, links, 1.7, &points, &ev, stop)
+                        } else {
+                            coverage_sums(&params, links, 1.7, &points, &ev, stop)
+                        }
+                    };
+                    let (fast, portable) = (run(false), run(true));
+                    assert_eq!(fast.0.to_bits(), portable.0.to_bits(), "round {round}");
+                    assert_eq!(fast.1, portable.1, "round {round}");
                 }
             }
         }
