@@ -2110,6 +2110,16 @@ unsafe fn coverage_sums_avx2<'a>(
     let mut z = [0.0f32; 2 * LANES];
     let mut rho = [0.0f32; 2 * LANES];
     let (mut sum, mut count, mut n) = (0.0f32, 0, 0);
+    // The first `k` of the staged batch's samples, scored.
+    let score = |x: &[f32], y: &[f32], z: &[f32], rho: &[f32], k: usize| {
+        let mut lanes = SampleLanes::default();
+        lanes.x.copy_from_slice(&x[..LANES]);
+        lanes.y.copy_from_slice(&y[..LANES]);
+        lanes.z.copy_from_slice(&z[..LANES]);
+        lanes.rho.copy_from_slice(&rho[..LANES]);
+        // SAFETY: as this function's own contract.
+        unsafe { ev.silhouette.penalty_sum_avx2(&lanes, k, inv_scale) }
+    };
     for l in links {
         count += s;
         let a = points[l.from];
@@ -2126,13 +2136,7 @@ unsafe fn coverage_sums_avx2<'a>(
         }
         n += s;
         if n >= LANES {
-            let mut lanes = SampleLanes::default();
-            lanes.x.copy_from_slice(&x[..LANES]);
-            lanes.y.copy_from_slice(&y[..LANES]);
-            lanes.z.copy_from_slice(&z[..LANES]);
-            lanes.rho.copy_from_slice(&rho[..LANES]);
-            // SAFETY: as this function's own contract.
-            sum += unsafe { ev.silhouette.penalty_sum_avx2(&lanes, LANES, inv_scale) };
+            sum += score(&x, &y, &z, &rho, LANES);
             n -= LANES;
             x.copy_within(LANES.., 0);
             y.copy_within(LANES.., 0);
@@ -2144,13 +2148,7 @@ unsafe fn coverage_sums_avx2<'a>(
         }
     }
     if n > 0 {
-        let mut lanes = SampleLanes::default();
-        lanes.x.copy_from_slice(&x[..LANES]);
-        lanes.y.copy_from_slice(&y[..LANES]);
-        lanes.z.copy_from_slice(&z[..LANES]);
-        lanes.rho.copy_from_slice(&rho[..LANES]);
-        // SAFETY: as this function's own contract.
-        sum += unsafe { ev.silhouette.penalty_sum_avx2(&lanes, n, inv_scale) };
+        sum += score(&x, &y, &z, &rho, n);
     }
     (sum, count)
 }
@@ -2329,11 +2327,7 @@ mod tests {
 
     #[test]
     fn nodes_are_stored_in_bounded_blocks_and_found_in_input_order() {
-        let mut seed = 7u32;
-        let mut next = || {
-            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
-            (seed >> 8) as f32 / (1u32 << 24) as f32
-        };
+        let mut next = unit_stream(7);
         let nodes: Vec<Vec3> = (0..77)
             .map(|_| Vec3::new(next(), next() * 2.0, 3.0 + next()))
             .collect();
@@ -2376,11 +2370,8 @@ mod tests {
         // 203 nodes (not a multiple of the block) around 3 to 40 segments
         // (a limb, the body's 24, and more), one of them non-finite (a NaN
         // pose) in the larger sets.
-        let mut state = 12345u32;
-        let mut next = || {
-            state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
-            (state >> 8) as f32 / (1u32 << 24) as f32 - 0.5
-        };
+        let mut unit = unit_stream(12345);
+        let mut next = || unit() - 0.5;
         let nodes: Vec<Vec3> = (0..203)
             .map(|_| Vec3::new(next(), next() * 2.0, 3.0 + next()))
             .collect();
@@ -2427,14 +2418,19 @@ mod tests {
         }
     }
 
+    /// A linear congruential stream of numbers in 0..1 from `seed`.
+    fn unit_stream(seed: u32) -> impl FnMut() -> f32 {
+        let mut state = seed;
+        move || {
+            state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (state >> 8) as f32 / (1u32 << 24) as f32
+        }
+    }
+
     #[test]
     fn every_build_of_the_node_scores_agrees_bit_for_bit() {
         // 203 nodes of mixed degrees: the last block is padded.
-        let mut state = 777u32;
-        let mut next = || {
-            state = state.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
-            (state >> 8) as f32 / (1u32 << 24) as f32
-        };
+        let mut next = unit_stream(777);
         let nodes: Vec<Vec3> = (0..203)
             .map(|_| Vec3::new(next(), next() * 2.0, 3.0 + next()))
             .collect();

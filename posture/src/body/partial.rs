@@ -243,45 +243,24 @@ mod tests {
                         a
                     })
                     .collect();
-                let (mut scratch, mut whole, mut part) =
-                    (PointsBatch::default(), Vec::new(), Vec::new());
-                body.points_batch(
-                    &angles,
-                    &vec![lengths; n],
-                    &vec![root; n],
-                    &mut scratch,
-                    &mut whole,
-                );
-                body.points_batch_partial(&partial, &angles, &mut scratch, &mut part);
-                assert_eq!(bits(&part), bits(&whole), "set {s}, {n} poses");
+                let mut scratch = PointsBatch::default();
+                // The partial points against the whole batch's, bit for bit.
+                let mut check = |angles: &[[f32; N_ANGLES]], what: &str| {
+                    let (mut whole, mut part) = (Vec::new(), Vec::new());
+                    let (ls, rs) = (vec![lengths; n], vec![root; n]);
+                    body.points_batch(angles, &ls, &rs, &mut scratch, &mut whole);
+                    body.points_batch_partial(&partial, angles, &mut scratch, &mut part);
+                    assert_eq!(bits(&part), bits(&whole), "set {s}, {n} poses{what}");
+                };
+                check(&angles, "");
                 // A pose that differs elsewhere, or a non-finite one: every
                 // pose computed whole, the same points again.
                 let mut other = angles.clone();
                 let k = (0..N_ANGLES).find(|k| !set.contains(k)).unwrap();
                 other[n - 1][k] += 0.25;
-                body.points_batch(
-                    &other,
-                    &vec![lengths; n],
-                    &vec![root; n],
-                    &mut scratch,
-                    &mut whole,
-                );
-                body.points_batch_partial(&partial, &other, &mut scratch, &mut part);
-                assert_eq!(
-                    bits(&part),
-                    bits(&whole),
-                    "set {s}, {n} poses, one moved elsewhere"
-                );
+                check(&other, ", one moved elsewhere");
                 other[0][set[0]] = f32::NAN;
-                body.points_batch(
-                    &other,
-                    &vec![lengths; n],
-                    &vec![root; n],
-                    &mut scratch,
-                    &mut whole,
-                );
-                body.points_batch_partial(&partial, &other, &mut scratch, &mut part);
-                assert_eq!(bits(&part), bits(&whole), "set {s}, {n} poses, a NaN");
+                check(&other, ", a NaN");
             }
         }
         let partial = body
