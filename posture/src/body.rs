@@ -495,13 +495,9 @@ impl BodyModel {
         let n = angles.len().min(lengths.len()).min(roots.len());
         let tree = self.model.tree();
         let per = self.point_count();
-        points.clear();
-        points.resize(n * per, Vec3::splat(f32::NAN));
-        if n == 0 {
+        if !self.start_batch(&angles[..n], scratch, points) {
             return;
         }
-        scratch.angles.clear();
-        scratch.angles.extend(angles[..n].iter().flatten());
         scratch.lengths.clear();
         scratch.lengths.extend(lengths[..n].iter().flatten());
         scratch.roots.clear();
@@ -533,6 +529,24 @@ impl BodyModel {
             }
             self.finish_points(tf, pose);
         }
+    }
+
+    /// Sizes `points` for `angles.len()` poses (NaN until written) and
+    /// copies the angles into `scratch`; false when there are no poses.
+    fn start_batch(
+        &self,
+        angles: &[[f32; N_ANGLES]],
+        scratch: &mut PointsBatch,
+        points: &mut Vec<Vec3>,
+    ) -> bool {
+        points.clear();
+        points.resize(angles.len() * self.point_count(), Vec3::splat(f32::NAN));
+        if angles.is_empty() {
+            return false;
+        }
+        scratch.angles.clear();
+        scratch.angles.extend(angles.iter().flatten());
+        true
     }
 
     /// The fitted points that FK does not give directly: the rib points

@@ -139,13 +139,9 @@ impl BodyModel {
         let n = angles.len();
         let tree = self.model.tree();
         let per = self.point_count();
-        points.clear();
-        points.resize(n * per, Vec3::splat(f32::NAN));
-        if n == 0 {
+        if !self.start_batch(angles, scratch, points) {
             return;
         }
-        scratch.angles.clear();
-        scratch.angles.extend(angles.iter().flatten());
         let rows = partial.moving.frame_count();
         if scratch.moving.n_frames() != rows || scratch.moving.n_poses() != n {
             scratch.moving = BatchPositions::new(rows, n);
