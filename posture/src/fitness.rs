@@ -725,8 +725,8 @@ pub struct Evidence {
     xs: Vec<f32>,
     ys: Vec<f32>,
     zs: Vec<f32>,
-    weights: Vec<f32>,
-    /// `weights` padded with zeros to whole blocks.
+    /// The nodes' weights in stored order, padded with zeros to whole
+    /// blocks (the padding scores nothing).
     block_weights: Vec<f32>,
     pos: Vec<u32>,
     blocks: Vec<Block>,
@@ -778,14 +778,12 @@ impl Evidence {
             }
             v
         };
-        let weights = gather(&|i| weight(degrees[i]), None);
         let block_weights = gather(&|i| weight(degrees[i]), Some(0.0));
         let weight_sum = degrees.iter().map(|&k| weight(k)).sum::<f32>().max(1e-6);
         Ok(Evidence {
             xs: gather(&|i| nodes[i].x, Some(FAR)),
             ys: gather(&|i| nodes[i].y, Some(FAR)),
             zs: gather(&|i| nodes[i].z, Some(FAR)),
-            weights,
             block_weights,
             pos,
             blocks,
@@ -813,7 +811,13 @@ impl Evidence {
     /// Number of nodes.
     #[must_use]
     pub fn node_count(&self) -> usize {
-        self.weights.len()
+        self.pos.len()
+    }
+
+    /// The weights of the stored nodes, without the padding.
+    #[cfg(test)]
+    fn weights(&self) -> &[f32] {
+        &self.block_weights[..self.node_count()]
     }
 
     /// Length of the stored (block-padded) coordinate arrays.
@@ -2041,7 +2045,7 @@ fn literal_term(params: &FitnessParams, points: &[Vec3], ev: &Evidence) -> f32 {
         } else {
             params.tau
         };
-        sum += ev.weights[k as usize] * d;
+        sum += ev.block_weights[k as usize] * d;
     }
     sum / ev.weight_sum
 }
@@ -2335,7 +2339,7 @@ mod tests {
         let ev = Evidence::new(&nodes, &degrees, NodeWeighting::Degree, None).unwrap();
         for (i, p) in nodes.iter().enumerate() {
             assert_eq!(ev.node(i), *p);
-            assert_eq!(ev.weights[ev.pos[i] as usize], degrees[i] as f32);
+            assert_eq!(ev.weights()[ev.pos[i] as usize], degrees[i] as f32);
         }
         // one box per block of BLOCK stored nodes, bounding its nodes; the
         // padding that fills the last block lies outside every box
@@ -2359,8 +2363,8 @@ mod tests {
         let nodes = [Vec3::ZERO, Vec3::X];
         let deg = Evidence::new(&nodes, &[1, 3], NodeWeighting::Degree, None).unwrap();
         let inv = Evidence::new(&nodes, &[1, 4], NodeWeighting::InverseDegree, None).unwrap();
-        assert_eq!(deg.weights, vec![1.0, 3.0]);
-        assert_eq!(inv.weights, vec![1.0, 0.25]);
+        assert_eq!(deg.weights(), [1.0, 3.0]);
+        assert_eq!(inv.weights(), [1.0, 0.25]);
         assert!(Evidence::new(&nodes, &[1], NodeWeighting::Degree, None).is_err());
         assert!(Evidence::new(&[Vec3::NAN], &[1], NodeWeighting::Degree, None).is_err());
     }
