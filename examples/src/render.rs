@@ -2,7 +2,10 @@
 
 use std::path::Path;
 
-use posture::synth::{render_sequence, Bvh, GroundTruth, NoiseModel, RenderConfig};
+use posture::synth::{
+    render_joints_sequence, render_sequence, Bvh, GroundTruth, JointMotion, JointsFormat,
+    NoiseModel, RenderConfig,
+};
 
 use crate::cli::{Args, CliError};
 
@@ -85,14 +88,23 @@ pub fn render_command(args: &Args) -> Result<(), CliError> {
         "wall",
         "no-floor",
         "truth",
+        "sensor-camera",
     ])?;
-    let bvh_path = args.single_positional("BVH file")?;
+    let motion_path = Path::new(args.single_positional("BVH or joints file")?);
     let out = args
         .value("out")
         .ok_or_else(|| CliError::Usage("render needs --out <sequence-dir>".into()))?;
-    let cfg = render_config(args)?;
-    let bvh = Bvh::load(Path::new(bvh_path))?;
-    let summary = render_sequence(&bvh, &cfg, Path::new(out))?;
+    let mut cfg = render_config(args)?;
+    let summary = if JointsFormat::from_path(motion_path).is_some() {
+        // recorded skeletons: every recorded frame unless --step says otherwise
+        cfg.frame_step = args.parsed("step", 1)?;
+        cfg.recorded_camera = args.flag("sensor-camera");
+        let motion = JointMotion::load(motion_path)?;
+        render_joints_sequence(&motion, &cfg, Path::new(out))?
+    } else {
+        let bvh = Bvh::load(motion_path)?;
+        render_sequence(&bvh, &cfg, Path::new(out))?
+    };
     println!(
         "{}",
         serde_json::json!({"frames": summary.frames, "out": out})

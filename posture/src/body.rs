@@ -133,6 +133,13 @@ pub const FIRST_RIB_POINT: usize = 16;
 /// Hand length (wrist to fingertips) as a share of the forearm: Winter's
 /// 0.108 H over 0.146 H.
 pub const HAND_PER_FOREARM: f32 = 0.74;
+/// Where the sequence format's hand joint (the centre of the palm) lies on
+/// the fitted hand: this share of the way from the wrist (the DH chain's end
+/// joint, which the fit places) to the fingertips. The palm's centre is
+/// about 45 % of the hand's length from the wrist (the sequence format's
+/// definition; Winter's hand length 0.108 H), 8.5 cm on a 1.75 m adult.
+pub const PALM_ALONG_HAND: f32 = 0.45;
+
 /// Share of the DH table's lateral offset of the chest rib points (0.75 l2
 /// from the spine) kept in the fitted body. With the flank radius (0.045 H)
 /// the table's points would put the flank surface at about 0.12 H from the
@@ -559,7 +566,28 @@ impl BodyModel {
         points[e..e + 4].copy_from_slice(&extra);
     }
 
-    /// The 16 output joints of a pose.
+    /// The 16 joints of the sequence format from a pose's fitted points
+    /// ([`BodyModel::points`]): the joints as fitted, but the hands at the
+    /// centre of the palm ([`PALM_ALONG_HAND`] of the way from the wrist to
+    /// the fingertips), where the format puts `left_hand` and `right_hand`.
+    #[must_use]
+    pub fn skeleton_joints(&self, points: &[Vec3]) -> [Vec3; 16] {
+        let mut out = [Vec3::splat(f32::NAN); 16];
+        if points.len() < self.point_count() {
+            return out;
+        }
+        out.copy_from_slice(&points[..16]);
+        for (k, hand) in [Joint::LeftHand, Joint::RightHand].into_iter().enumerate() {
+            let wrist = points[hand.index()];
+            let tip = points[self.extremity_point(k)];
+            out[hand.index()] = wrist.lerp(tip, PALM_ALONG_HAND);
+        }
+        out
+    }
+
+    /// The 16 fitted joints of a pose, the hands at the wrists (the DH
+    /// chains' end joints; see [`BodyModel::skeleton_joints`] for the
+    /// sequence format's joints).
     #[must_use]
     pub fn joints(
         &self,

@@ -291,10 +291,8 @@ impl Pipeline {
         let confidence = self.confidence(&fit, &ev);
         self.last_ev = Some(ev);
         let t2 = Instant::now();
-        let skeleton = (fit.status != TrackStatus::NoPerson).then(|| {
-            let mut joints = [Vec3::ZERO; 16];
-            joints.copy_from_slice(&fit.points[..16]);
-            Skeleton { joints }
+        let skeleton = (fit.status != TrackStatus::NoPerson).then(|| Skeleton {
+            joints: self.tracker.body().skeleton_joints(&fit.points),
         });
         Ok(FrameOutput {
             status: fit.status,

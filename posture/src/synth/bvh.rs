@@ -96,7 +96,7 @@ pub(crate) struct WorldPose {
 /// |---|---|
 /// | `left_shoulder` / `right_shoulder` | head of the upper-arm bone (`CC_Base_L_Upperarm`, `LeftArm`) |
 /// | `left_elbow` / `right_elbow` | head of the forearm bone (`CC_Base_L_Forearm`, `LeftForeArm`) |
-/// | `left_hand` / `right_hand` | head of the hand bone, the wrist (`CC_Base_L_Hand`, `LeftHand`) |
+/// | `left_hand` / `right_hand` | the centre of the palm: [`PALM_ALONG_HAND`](super::mapping::PALM_ALONG_HAND) of the way from the wrist (head of `CC_Base_L_Hand`, `LeftHand`) to the middle finger's second knuckle (`CC_Base_L_Mid2`, `LeftHandMiddle2`, ...; without finger bones, the hand bone's tip) |
 /// | `left_hip` / `right_hip` | head of the thigh bone (`CC_Base_L_Thigh`, `LeftUpLeg`) |
 /// | `left_knee` / `right_knee` | head of the calf bone (`CC_Base_L_Calf`, `LeftLeg`) |
 /// | `left_foot` / `right_foot` | head of the foot bone, the ankle (`CC_Base_L_Foot`, `LeftFoot`) |

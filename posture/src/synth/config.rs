@@ -18,6 +18,11 @@ pub struct RenderConfig {
     pub focal: f64,
     /// Where the camera stands.
     pub camera: CameraPlacement,
+    /// For a recorded joint motion (Kinect skeletons, in the sensor's own
+    /// coordinates): put the camera where the recording's sensor was, and
+    /// ignore [`RenderConfig::camera`]. A BVH has no sensor; set for one, it
+    /// is an error.
+    pub recorded_camera: bool,
     /// Body size.
     pub body: BodyShape,
     /// Sensor noise.
@@ -78,6 +83,7 @@ impl Default for RenderConfig {
             height: 240,
             focal: 285.71,
             camera: CameraPlacement::default(),
+            recorded_camera: false,
             body: BodyShape::default(),
             noise: NoiseModel::kinect_v1(),
             seed: 0,

@@ -20,6 +20,14 @@ use crate::{Joint, JointSet};
 /// height: 0.10 m for the 1.87 m rig of the CMU clips.
 pub const HEAD_CENTRE_ABOVE_HEAD_BONE: f64 = 0.10;
 
+/// Where the sequence format's hand joint (the centre of the palm) lies on
+/// the hand: this share of the way from the wrist to [`lm::HAND_TIP`] (the
+/// middle finger's second knuckle, the head of its middle phalanx). The
+/// palm's centre is about 45 % of the way from the wrist to the tip of the
+/// middle finger (the sequence format), and the second knuckle about 75 %:
+/// 0.45 / 0.75 = 0.6, 9.4 cm from the wrist on the 1.87 m CMU rig.
+pub const PALM_ALONG_HAND: f64 = 0.6;
+
 /// Names accepted for each bone, Character Creator first.
 mod names {
     pub(super) const HIP: &[&str] = &["CC_Base_Hip", "Hips", "Hip", "pelvis"];
@@ -123,7 +131,8 @@ pub(crate) mod lm {
     pub(crate) const ELBOW: usize = 8;
     /// Wrist (hand bone head), + side.
     pub(crate) const WRIST: usize = 10;
-    /// Knuckles of the middle finger, + side.
+    /// The middle finger's second knuckle (head of its middle phalanx), +
+    /// side.
     pub(crate) const HAND_TIP: usize = 12;
     /// Hip (thigh head), + side.
     pub(crate) const HIP: usize = 14;
@@ -284,7 +293,6 @@ impl Landmarks {
         let sided = [
             (Joint::LeftShoulder, Joint::RightShoulder, lm::SHOULDER),
             (Joint::LeftElbow, Joint::RightElbow, lm::ELBOW),
-            (Joint::LeftHand, Joint::RightHand, lm::WRIST),
             (Joint::LeftHip, Joint::RightHip, lm::HIP),
             (Joint::LeftKnee, Joint::RightKnee, lm::KNEE),
             (Joint::LeftFoot, Joint::RightFoot, lm::ANKLE),
@@ -293,6 +301,9 @@ impl Landmarks {
             out.set(left, v(p[i]));
             out.set(right, v(p[i + 1]));
         }
+        let palm = |s: usize| p[lm::WRIST + s].lerp(p[lm::HAND_TIP + s], PALM_ALONG_HAND);
+        out.set(Joint::LeftHand, v(palm(0)));
+        out.set(Joint::RightHand, v(palm(1)));
         out
     }
 

@@ -17,8 +17,9 @@
 //!
 //! Joint mapping (person's own left and right; the Character Creator `L`
 //! bones are the left, checked on every clip):
-//! shoulders = upper-arm bone heads, elbows = forearm heads, hands = hand
-//! (wrist) bone heads, hips = thigh heads, knees = calf heads, feet = foot
+//! shoulders = upper-arm bone heads, elbows = forearm heads, hands = the
+//! centre of the palm, [`PALM_ALONG_HAND`] of the way from the wrist to the
+//! middle finger's second knuckle, hips = thigh heads, knees = calf heads, feet = foot
 //! (ankle) bone heads; `center_shoulder` and `center_hip` the midpoints of
 //! left and right, `center_torso` the midpoint of those two; `head` the centre
 //! of the head, [`HEAD_CENTRE_ABOVE_HEAD_BONE`] above the head bone's head
@@ -28,6 +29,7 @@ mod body;
 mod bvh;
 mod bvh_parse;
 mod config;
+mod joints_motion;
 mod mapping;
 mod noise;
 mod placement;
@@ -40,7 +42,8 @@ use std::path::Path;
 pub use body::BodyShape;
 pub use bvh::Bvh;
 pub use config::{GroundTruth, RenderConfig, DETACHED_FIRST_FRAME_JUMP};
-pub use mapping::HEAD_CENTRE_ABOVE_HEAD_BONE;
+pub use joints_motion::{JointMotion, JointsFormat, MSR_ACTION3D_FPS, UTKINECT_ID_RATE};
+pub use mapping::{HEAD_CENTRE_ABOVE_HEAD_BONE, PALM_ALONG_HAND};
 pub use noise::NoiseModel;
 pub use placement::CameraPlacement;
 pub use scene::{RenderedFrame, SyntheticScene};
@@ -96,6 +99,25 @@ pub fn rerender_sequence(
     render_into(bvh, cfg, out_dir, true)
 }
 
+/// Renders a recorded joint motion ([`JointMotion`]: MSR Action3D or
+/// UTKinect skeletons) with `cfg` into a new sequence folder, as
+/// [`render_sequence`] renders a BVH. The body's proportions are the
+/// recording's; its frames are the recording's (set
+/// [`RenderConfig::frame_step`] to 1 to keep every one).
+pub fn render_joints_sequence(
+    motion: &JointMotion,
+    cfg: &RenderConfig,
+    out_dir: &Path,
+) -> Result<RenderSummary, Error> {
+    let scene = SyntheticScene::from_joints(motion, cfg)?;
+    let what = format!(
+        "{} ({} frames without a skeleton left out)",
+        motion.path().display(),
+        motion.skipped_frames()
+    );
+    write_scene(&scene, &what, "recorded frames", cfg, out_dir, false)
+}
+
 fn render_into(
     bvh: &Bvh,
     cfg: &RenderConfig,
@@ -103,11 +125,23 @@ fn render_into(
     replace: bool,
 ) -> Result<RenderSummary, Error> {
     let scene = SyntheticScene::new(bvh, cfg)?;
+    let what = bvh.path().display().to_string();
+    write_scene(&scene, &what, "BVH frames", cfg, out_dir, replace)
+}
+
+fn write_scene(
+    scene: &SyntheticScene,
+    what: &str,
+    frames_are: &str,
+    cfg: &RenderConfig,
+    out_dir: &Path,
+    replace: bool,
+) -> Result<RenderSummary, Error> {
     let source = format!(
         "synthetic: {} rendered by posture::synth (capsule body, height x{}, girth x{}; camera {} m \
          away, {} m high, yaw {} deg, pitch {} deg; seed {}); frames 0-{} are a T-pose and its \
-         blend into the motion, then BVH frames {}.. every {}; joints.csv: {}",
-        bvh.path().display(),
+         blend into the motion, then {frames_are} {}.. every {}; joints.csv: {}",
+        what,
         cfg.body.height_scale,
         cfg.body.girth_scale,
         cfg.camera.distance,

@@ -76,6 +76,16 @@ impl CameraPlacement {
     }
 }
 
+/// The camera of a Kinect recording: at the origin of the skeleton space
+/// (metres, y up, z away from the sensor, x to the sensor's left), looking
+/// along +z.
+pub(crate) fn recorded_sensor() -> CameraPose {
+    CameraPose {
+        position: DVec3::ZERO,
+        rows: DMat3::from_cols(DVec3::NEG_X, DVec3::NEG_Y, DVec3::Z).transpose(),
+    }
+}
+
 /// A rigid camera pose: world point `p` is `rows * (p - position)` in the
 /// camera frame.
 #[derive(Debug, Clone, Copy, PartialEq)]

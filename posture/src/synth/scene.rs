@@ -7,8 +7,9 @@ use rand_pcg::Pcg64Mcg;
 use super::body::{capsules, Capsule, CapsuleF};
 use super::bvh::Bvh;
 use super::config::{GroundTruth, RenderConfig, DETACHED_FIRST_FRAME_JUMP};
+use super::joints_motion::JointMotion;
 use super::mapping::{lm, Landmarks};
-use super::placement::CameraPose;
+use super::placement::{recorded_sensor, CameraPose};
 use super::render::Rays;
 use super::tpose;
 use crate::{DepthImage, Error, Intrinsics, JointSet, Plane};
@@ -64,6 +65,62 @@ pub struct SyntheticScene {
     fps: f64,
 }
 
+/// What a scene is placed from: frames of body landmarks in a Y-up world.
+trait MotionSource {
+    /// Whether the landmarks are in a recording sensor's coordinates.
+    fn recorded(&self) -> bool;
+    fn frame_count(&self) -> usize;
+    fn frame_time(&self) -> f64;
+    fn path(&self) -> &std::path::Path;
+    fn landmarks(&self, i: usize) -> Result<Landmarks, Error>;
+}
+
+struct BvhSource<'a>(&'a Bvh);
+
+impl MotionSource for BvhSource<'_> {
+    fn recorded(&self) -> bool {
+        false
+    }
+    fn frame_count(&self) -> usize {
+        self.0.frame_count()
+    }
+    fn frame_time(&self) -> f64 {
+        self.0.frame_time()
+    }
+    fn path(&self) -> &std::path::Path {
+        self.0.path()
+    }
+    fn landmarks(&self, i: usize) -> Result<Landmarks, Error> {
+        self.0.landmarks(i)
+    }
+}
+
+struct JointSource<'a>(&'a JointMotion);
+
+impl MotionSource for JointSource<'_> {
+    fn recorded(&self) -> bool {
+        true
+    }
+    fn frame_count(&self) -> usize {
+        self.0.frame_count()
+    }
+    fn frame_time(&self) -> f64 {
+        self.0.frame_time()
+    }
+    fn path(&self) -> &std::path::Path {
+        self.0.path()
+    }
+    fn landmarks(&self, i: usize) -> Result<Landmarks, Error> {
+        self.0.landmarks(i).copied().ok_or(Error::InvalidParameter {
+            name: "frame",
+            reason: format!(
+                "frame {i} is past the motion's {} frames",
+                self.0.frame_count()
+            ),
+        })
+    }
+}
+
 /// The noise seed of output frame `frame` (`u64::MAX`: the background).
 fn frame_seed(seed: u64, frame: u64) -> u64 {
     // SplitMix64 finaliser (Steele et al., OOPSLA 2014) of the pair
@@ -84,7 +141,24 @@ fn lowest(l: &Landmarks, radius_scale: f64) -> f64 {
 impl SyntheticScene {
     /// Places the motion `bvh` in front of the camera of `cfg`.
     pub fn new(bvh: &Bvh, cfg: &RenderConfig) -> Result<Self, Error> {
+        Self::place(&BvhSource(bvh), cfg)
+    }
+
+    /// Places a recorded joint motion (a Kinect skeleton sequence) in front
+    /// of the camera of `cfg`, exactly as [`SyntheticScene::new`] places a
+    /// BVH: the body's proportions are the recording's.
+    pub fn from_joints(motion: &JointMotion, cfg: &RenderConfig) -> Result<Self, Error> {
+        Self::place(&JointSource(motion), cfg)
+    }
+
+    fn place(bvh: &dyn MotionSource, cfg: &RenderConfig) -> Result<Self, Error> {
         cfg.validate()?;
+        if cfg.recorded_camera && !bvh.recorded() {
+            return Err(Error::InvalidParameter {
+                name: "recorded_camera",
+                reason: "a BVH motion has no recording sensor to put the camera at".into(),
+            });
+        }
         let count = bvh.frame_count();
         if cfg.start_frame >= count {
             return Err(Error::InvalidParameter {
@@ -148,7 +222,11 @@ impl SyntheticScene {
         for f in &mut frames {
             *f = f.map(|p| anchor + (p - anchor) * h, |d| d);
         }
-        let camera = cfg.camera.pose(anchor, forward);
+        let camera = if cfg.recorded_camera {
+            recorded_sensor()
+        } else {
+            cfg.camera.pose(anchor, forward)
+        };
         let k = Intrinsics::centered(cfg.width, cfg.height, cfg.focal);
         let rays = Rays::new(&k);
         let floor = camera.plane(anchor, DVec3::Y)?;
