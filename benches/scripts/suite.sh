@@ -10,7 +10,8 @@
 # without one (scored from the first frame); a few also with the person
 # leaving the view for 60 frames and coming back ("gap").
 # Usage: benches/scripts/suite.sh [out-dir]      (needs ../shared/data)
-# JOBS=N runs N sequences at once (default 2). SUBSET=quick runs a fifth.
+# JOBS=N runs N sequences at once (default 2). SUBSET=quick runs a fifth of
+# the sequences; VARIANTS=tpose only the T-pose start.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root="${POSTURE_DATA_DIR:-$(cd .. && pwd)/shared/data}"
@@ -51,6 +52,7 @@ variants="$out/variants.txt"
 i=0
 while IFS='|' read -r name src file opts; do
   echo "$name|$src|$file|$opts|tpose" >> "$variants"
+  [ "${VARIANTS:-all}" = tpose ] && continue
   echo "$name|$src|$file|$opts --hold 0 --blend 0|notpose" >> "$variants"
   if [ "$src" != msr ]; then
     [ $((i % 2)) -eq 0 ] && echo "$name|$src|$file|$opts|gap" >> "$variants"
