@@ -11,14 +11,17 @@
 # leaving the view for 60 frames and coming back ("gap").
 # Usage: benches/scripts/suite.sh [out-dir]      (needs ../shared/data)
 # JOBS=N runs N sequences at once (default 2). SUBSET=quick runs a fifth of
-# the sequences; VARIANTS=tpose only the T-pose start.
+# the sequences; VARIANTS=tpose only the T-pose start. BIN=path uses that
+# posture binary instead of building one.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root="${POSTURE_DATA_DIR:-$(cd .. && pwd)/shared/data}"
 out="${1:-target/suite}"
 rm -rf "$out"; mkdir -p "$out"
-cargo build --release -q -p posture-examples --bin posture
-bin="${CARGO_TARGET_DIR:-target}/release/posture"
+if [ -z "${BIN:-}" ]; then
+  cargo build --release -q -p posture-examples --bin posture
+fi
+bin="${BIN:-${CARGO_TARGET_DIR:-target}/release/posture}"
 cases="$out/cases.txt"
 : > "$cases"
 # name | source | motion file | render options
