@@ -3,6 +3,8 @@
 # rendered at 320x240 with Kinect v1 noise and tracked with the defaults.
 #   msr  MSR Action3D skeletons (Li et al. 2010), subjects 1-5, all 20 actions,
 #        two subjects each, camera where the Kinect was
+#        (UTKinect: 1.5 m behind it, so that a subject who comes close stays
+#        in view)
 #   utk  UTKinect-Action3D skeletons (Xia et al. 2012), subjects 1-5, all 10
 #        sequences, posture labels from actionLabel.txt
 #   cmu  the thirteen CMU clips (BVH)
@@ -30,13 +32,13 @@ for a in $(seq -w 1 20); do
   for s in 01 02 03 04 05; do
     f=$(ls "$root/msr-action3d/a${a}_s${s}_e0"*_skeleton3D.txt 2>/dev/null | head -1 || true)
     [ -n "$f" ] || continue
-    echo "msr-a${a}-s${s}|msr|$f|--sensor-camera" >> "$cases"
+    echo "msr-a${a}-s${s}|msr|$f|--sensor-camera 0" >> "$cases"
     n=$((n + 1)); [ $n -lt 2 ] || break
   done
 done
 for f in "$root"/utkinect/joints_s*_e*.txt; do
   b=$(basename "$f" .txt)
-  echo "utk-${b#joints_}|utk|$f|--distance 3.5" >> "$cases"
+  echo "utk-${b#joints_}|utk|$f|--sensor-camera 1.5" >> "$cases"
 done
 for c in 001_08 002_01 002_02 002_05 002_06 002_07 002_10 005_02 005_12 006_02 006_15 007_01 007_12; do
   case $c in

@@ -38,7 +38,7 @@ pub struct Args {
 }
 
 /// Options that take no value.
-const FLAGS: &[&str] = &["no-floor", "quiet", "sensor-camera"];
+const FLAGS: &[&str] = &["no-floor", "quiet"];
 
 impl Args {
     /// Parses the arguments after the subcommand.

@@ -98,7 +98,13 @@ pub fn render_command(args: &Args) -> Result<(), CliError> {
     let summary = if JointsFormat::from_path(motion_path).is_some() {
         // recorded skeletons: every recorded frame unless --step says otherwise
         cfg.frame_step = args.parsed("step", 1)?;
-        cfg.recorded_camera = args.flag("sensor-camera");
+        if let Some(back) = args.value("sensor-camera") {
+            cfg.recorded_camera = Some(back.parse().map_err(|_| {
+                CliError::Usage(format!(
+                    "--sensor-camera: cannot parse {back:?} (metres back)"
+                ))
+            })?);
+        }
         let motion = JointMotion::load(motion_path)?;
         render_joints_sequence(&motion, &cfg, Path::new(out))?
     } else {

@@ -16,6 +16,7 @@ pub mod foreground;
 mod label;
 pub mod pipeline;
 mod plane;
+pub mod proposal;
 pub mod run;
 mod sequence;
 mod skeleton;

@@ -34,6 +34,7 @@ use crate::fitness::{
     cost, cost_below, cost_partial_below, Abandon, Evidence, FitnessForm, FitnessParams,
     PartialBase, Scratch,
 };
+use crate::proposal::{arm_proposals, reach_with_arm};
 use crate::Error;
 use dh_skeleton::HumanModel;
 
@@ -1209,7 +1210,10 @@ impl Tracker {
             self.typical_cost = Some(typical + 0.1 * (fit.cost - typical));
         }
         if !poor || self.since_recovery < self.params.recover_every {
-            return self.turn_if_walking_backwards(ev, centroid, fit);
+            let fit = self.turn_if_walking_backwards(ev, centroid, fit)?;
+            // After the recovery decision: an arm refit must not make a
+            // wrong body look good enough to keep.
+            return self.try_arm_proposals(ev, fit, TrackStatus::Tracked);
         }
         self.since_recovery = 0;
         // A poor fit: also search afresh from a standing pose and keep the
@@ -1325,6 +1329,48 @@ impl Tracker {
             best[i] = v as f32;
         }
         Ok((best, evaluations))
+    }
+
+    /// Refits each arm that the evidence proposes a new place for
+    /// ([`crate::proposal::arm_proposals`]: nodes that no link explains,
+    /// within the arm's reach) from angles that put its hand there, and
+    /// keeps the refit when the fitness is lower.
+    fn try_arm_proposals(
+        &mut self,
+        ev: &Evidence,
+        mut fit: Fit,
+        status: TrackStatus,
+    ) -> Result<Fit, Error> {
+        let Some(mut kept) = self.prev else {
+            return Ok(fit);
+        };
+        let proposals = arm_proposals(&self.body, self.height, &fit.points, ev);
+        let angle_spread = f64::from(self.params.angle_spread_deg.to_radians()) * 1.5;
+        let mut evaluations = fit.evaluations;
+        for p in proposals {
+            let (q, root, lengths) = split(&kept, &self.base_lengths);
+            let (reached, _) = reach_with_arm(
+                &self.body,
+                (&q, &lengths, &root),
+                p.limb,
+                &LIMBS[p.limb],
+                (&self.angle_lo, &self.angle_hi),
+                p.target,
+            );
+            let mut start = kept;
+            start[..N_ANGLES].copy_from_slice(&reached);
+            let free: Vec<Vec<usize>> = LIMBS[p.limb].iter().map(|&i| vec![i]).collect();
+            let (b, evals, _) =
+                self.stage(ev, &start, &free, angle_spread, 1.0, Stage::Limb(p.limb))?;
+            let c = self.fitness_of(ev, &b);
+            evaluations += evals + 1;
+            if c.is_finite() && c < fit.cost {
+                fit = self.adopt(b, c, status, evaluations);
+                kept = b;
+            }
+        }
+        fit.evaluations = evaluations;
+        Ok(fit)
     }
 
     /// Refits both legs from the kept pose with the left and right legs'

@@ -19,10 +19,12 @@ pub struct RenderConfig {
     /// Where the camera stands.
     pub camera: CameraPlacement,
     /// For a recorded joint motion (Kinect skeletons, in the sensor's own
-    /// coordinates): put the camera where the recording's sensor was, and
-    /// ignore [`RenderConfig::camera`]. A BVH has no sensor; set for one, it
-    /// is an error.
-    pub recorded_camera: bool,
+    /// coordinates): `Some(back)` puts the camera where the recording's
+    /// sensor was, looking the same way, moved `back` metres backwards along
+    /// its optical axis (0 to 10; a wider view of a person who comes close),
+    /// and ignores [`RenderConfig::camera`]. A BVH has no sensor; set for
+    /// one, it is an error.
+    pub recorded_camera: Option<f64>,
     /// Body size.
     pub body: BodyShape,
     /// Sensor noise.
@@ -83,7 +85,7 @@ impl Default for RenderConfig {
             height: 240,
             focal: 285.71,
             camera: CameraPlacement::default(),
-            recorded_camera: false,
+            recorded_camera: None,
             body: BodyShape::default(),
             noise: NoiseModel::kinect_v1(),
             seed: 0,
@@ -125,6 +127,14 @@ impl RenderConfig {
         if let Some(w) = self.wall {
             if !(w > 0.0 && w <= 50.0) {
                 return bad("wall", format!("must be in (0, 50] metres, got {w}"));
+            }
+        }
+        if let Some(back) = self.recorded_camera {
+            if !(0.0..=10.0).contains(&back) {
+                return bad(
+                    "recorded_camera",
+                    format!("must move the camera back 0 to 10 metres, got {back}"),
+                );
             }
         }
         self.camera.validate()?;

@@ -78,10 +78,10 @@ impl CameraPlacement {
 
 /// The camera of a Kinect recording: at the origin of the skeleton space
 /// (metres, y up, z away from the sensor, x to the sensor's left), looking
-/// along +z.
-pub(crate) fn recorded_sensor() -> CameraPose {
+/// along +z, moved `back` metres backwards (to -z).
+pub(crate) fn recorded_sensor(back: f64) -> CameraPose {
     CameraPose {
-        position: DVec3::ZERO,
+        position: DVec3::new(0.0, 0.0, -back),
         rows: DMat3::from_cols(DVec3::NEG_X, DVec3::NEG_Y, DVec3::Z).transpose(),
     }
 }

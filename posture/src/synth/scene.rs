@@ -153,7 +153,7 @@ impl SyntheticScene {
 
     fn place(bvh: &dyn MotionSource, cfg: &RenderConfig) -> Result<Self, Error> {
         cfg.validate()?;
-        if cfg.recorded_camera && !bvh.recorded() {
+        if cfg.recorded_camera.is_some() && !bvh.recorded() {
             return Err(Error::InvalidParameter {
                 name: "recorded_camera",
                 reason: "a BVH motion has no recording sensor to put the camera at".into(),
@@ -222,10 +222,9 @@ impl SyntheticScene {
         for f in &mut frames {
             *f = f.map(|p| anchor + (p - anchor) * h, |d| d);
         }
-        let camera = if cfg.recorded_camera {
-            recorded_sensor()
-        } else {
-            cfg.camera.pose(anchor, forward)
+        let camera = match cfg.recorded_camera {
+            Some(back) => recorded_sensor(back),
+            None => cfg.camera.pose(anchor, forward),
         };
         let k = Intrinsics::centered(cfg.width, cfg.height, cfg.focal);
         let rays = Rays::new(&k);
