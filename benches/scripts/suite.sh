@@ -24,6 +24,9 @@ if [ -z "${BIN:-}" ]; then
   cargo build --release -q -p posture-examples --bin posture
 fi
 bin="${BIN:-${CARGO_TARGET_DIR:-target}/release/posture}"
+# TRACK_BIN=path tracks with another binary (an earlier tracker on the same
+# renders)
+track_bin="${TRACK_BIN:-$bin}"
 cases="$out/cases.txt"
 : > "$cases"
 # name | source | motion file | render options
@@ -77,9 +80,9 @@ run_one() {
     python3 benches/scripts/suite_gap.py "$dir/seq" 90 60
   fi
   skip=30; [ "$variant" = notpose ] && skip=0
-  "$bin" evaluate "$dir/seq" --out "$dir/track" --skip "$skip" --quiet > "$dir/eval.json"
+  "$track_bin" evaluate "$dir/seq" --out "$dir/track" --skip "$skip" --quiet > "$dir/eval.json"
 }
 export -f run_one
-export out bin root
+export out bin track_bin root
 tr '\n' '\0' < "$variants" | xargs -0 -P "${JOBS:-2}" -I{} bash -c 'run_one "$1"' _ {}
 python3 benches/scripts/suite_table.py "$out" | tee "$out/table.md"
