@@ -55,6 +55,7 @@
 
 use glam::{Affine3A, Vec3, Vec3A};
 use std::f64::consts::FRAC_PI_2;
+use std::ops::Range;
 
 use crate::joint::Joint;
 use crate::spec::{DhRow, FrameSpec, Param, IDENTITY_ROTATION};
@@ -195,13 +196,14 @@ fn human_table() -> Vec<FrameSpec> {
     // 0 center_hip, 1 torso base, 2 trunk flexion (q11), 3 center_torso (q12)
     f.push(FrameSpec::fixed(None, IDENTITY_ROTATION, [z; 3]));
     f.push(FrameSpec::fixed(Some(0), R_SPINE, [z; 3]));
+    let torso = HumanModel::TORSO_ANGLES.start;
     f.push(FrameSpec::dh(
         Some(1),
-        DhRow::revolute(10, 1.0, 0.0, z, z, FRAC_PI_2),
+        DhRow::revolute(torso, 1.0, 0.0, z, z, FRAC_PI_2),
     ));
     f.push(FrameSpec::dh(
         Some(2),
-        DhRow::revolute(11, 1.0, 0.0, z, Param::scaled(4, 0.5), 0.0),
+        DhRow::revolute(torso + 1, 1.0, 0.0, z, Param::scaled(4, 0.5), 0.0),
     ));
     // 4 center_shoulder, body-aligned
     f.push(FrameSpec::fixed(
@@ -211,19 +213,30 @@ fn human_table() -> Vec<FrameSpec> {
     ));
     // 5 neck base, 6 neck flexion (q9), 7 head (q10)
     f.push(FrameSpec::fixed(Some(4), R_SPINE, [z; 3]));
+    let neck = HumanModel::NECK_ANGLES.start;
     f.push(FrameSpec::dh(
         Some(5),
-        DhRow::revolute(8, 1.0, 0.0, z, z, FRAC_PI_2),
+        DhRow::revolute(neck, 1.0, 0.0, z, z, FRAC_PI_2),
     ));
     f.push(FrameSpec::dh(
         Some(6),
-        DhRow::revolute(9, 1.0, 0.0, z, Param::length(0), 0.0),
+        DhRow::revolute(neck + 1, 1.0, 0.0, z, Param::length(0), 0.0),
     ));
     // 8..12 left arm, 13..17 right arm, 18..22 left leg, 23..27 right leg
-    limb(&mut f, 4, Param::length(1), 0, 1.0, 1.0, 2, 3);
-    limb(&mut f, 4, Param::scaled(1, -1.0), 4, -1.0, 1.0, 2, 3);
-    limb(&mut f, 0, Param::length(5), 12, 1.0, -1.0, 6, 7);
-    limb(&mut f, 0, Param::scaled(5, -1.0), 16, -1.0, -1.0, 6, 7);
+    let first = HumanModel::LIMB_ANGLES.map(|r| r.start);
+    limb(&mut f, 4, Param::length(1), first[0], 1.0, 1.0, 2, 3);
+    limb(&mut f, 4, Param::scaled(1, -1.0), first[1], -1.0, 1.0, 2, 3);
+    limb(&mut f, 0, Param::length(5), first[2], 1.0, -1.0, 6, 7);
+    limb(
+        &mut f,
+        0,
+        Param::scaled(5, -1.0),
+        first[3],
+        -1.0,
+        -1.0,
+        6,
+        7,
+    );
     // 28..31 rib points
     let chest = |s: f64| [z, Param::scaled(1, 0.75 * s), Param::scaled(4, -0.25)];
     f.push(FrameSpec::fixed(Some(4), IDENTITY_ROTATION, chest(1.0)));
@@ -250,6 +263,15 @@ impl HumanModel {
     /// Names of the rib points, in the order of [`rib_frames`](Self::rib_frames).
     pub const RIB_NAMES: [&'static str; 4] =
         ["left_chest", "right_chest", "left_waist", "right_waist"];
+    /// The angles of each limb, in the order left arm (`q1..q4`), right
+    /// arm (`q5..q8`), left leg (`q13..q16`), right leg (`q17..q20`): for
+    /// each, flexion, abduction and internal rotation at the shoulder or
+    /// hip, then the elbow or knee (the table of the module docs).
+    pub const LIMB_ANGLES: [Range<usize>; 4] = [0..4, 4..8, 12..16, 16..20];
+    /// The neck's angles (`q9`, `q10`): flexion, lateral bend.
+    pub const NECK_ANGLES: Range<usize> = 8..10;
+    /// The torso's angles (`q11`, `q12`): trunk flexion, lateral bend.
+    pub const TORSO_ANGLES: Range<usize> = 10..12;
 
     /// The model. Infallible: the table is fixed (and tested).
     #[must_use]
@@ -350,5 +372,41 @@ mod tests {
         assert!(limits
             .iter()
             .all(|(lo, hi)| lo < hi && *lo <= 0.0 && *hi >= 0.0));
+    }
+
+    #[test]
+    fn the_angle_ranges_split_the_angles_and_each_moves_its_own_frames() {
+        let model = HumanModel::new();
+        let tree = model.tree();
+        let mut ranges: Vec<Range<usize>> = HumanModel::LIMB_ANGLES.to_vec();
+        ranges.push(HumanModel::NECK_ANGLES);
+        ranges.push(HumanModel::TORSO_ANGLES);
+        // Every angle in exactly one range.
+        let mut owner = [0usize; HumanModel::N_ANGLES];
+        for r in &ranges {
+            for i in r.clone() {
+                owner[i] += 1;
+            }
+        }
+        assert_eq!(owner, [1; HumanModel::N_ANGLES]);
+        // A limb's angles move its chain's frames (from the shoulder or
+        // hip's first DH row to the hand or foot) and nothing else.
+        let ends = [
+            (Joint::LeftShoulder, Joint::LeftHand),
+            (Joint::RightShoulder, Joint::RightHand),
+            (Joint::LeftHip, Joint::LeftFoot),
+            (Joint::RightHip, Joint::RightFoot),
+        ];
+        for (r, (base, end)) in HumanModel::LIMB_ANGLES.iter().zip(ends) {
+            let angles: Vec<usize> = r.clone().collect();
+            let moving = tree.moving_frames(&angles).expect("valid angles");
+            let (b, e) = (model.joint_frame(base), model.joint_frame(end));
+            assert_eq!(moving.frames(), &((b + 1)..=e).collect::<Vec<_>>(), "{r:?}");
+        }
+        // The neck's angles move the head and nothing else.
+        let neck: Vec<usize> = HumanModel::NECK_ANGLES.collect();
+        let moving = tree.moving_frames(&neck).expect("valid angles");
+        assert!(moving.contains(model.joint_frame(Joint::Head)));
+        assert!(!moving.contains(model.joint_frame(Joint::LeftShoulder)));
     }
 }
