@@ -162,6 +162,9 @@ pub enum Error {
     /// The swarm optimiser was given bad parameters or input.
     #[error(transparent)]
     Pso(#[from] pso::PsoError),
+    /// A tracker setting that breaks its invariant.
+    #[error(transparent)]
+    TrackerParams(#[from] crate::tracker::TrackerParamsError),
 }
 
 impl Error {

@@ -9,9 +9,9 @@ use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;
 
 use crate::condition::{estimate_floor, FloorParams};
-use crate::fitness::{link_support, Evidence, Silhouette};
+use crate::fitness::{Evidence, Silhouette};
 use crate::foreground::{BackgroundModel, Foreground, ForegroundExtractor, ForegroundParams};
-use crate::tracker::{Fit, TrackStatus, Tracker, TrackerParams};
+use crate::tracker::{TrackStatus, Tracker, TrackerParams};
 use crate::{DepthImage, Error, Intrinsics, Plane, Sequence, Skeleton};
 
 /// Settings of the whole pipeline. `Default` is the measured configuration
@@ -251,7 +251,7 @@ impl Pipeline {
         let t0 = Instant::now();
         self.cloud.clear();
         self.cloud.extend(points.iter().map(|p| p.to_array()));
-        let min_points = self.params.tracker.min_nodes.max(2);
+        let min_points = self.tracker.min_points();
         if self.cloud.len() >= min_points {
             let signals = if self.grown {
                 self.params.signals_per_frame
@@ -276,19 +276,11 @@ impl Pipeline {
         } else {
             (Vec::new(), Vec::new())
         };
-        let ev = Evidence::new(
-            &nodes,
-            &degrees,
-            self.params.tracker.fitness.weighting,
-            silhouette,
-        )?;
-        let ev = match self.standing_on() {
-            Some(floor) => ev.with_ground(floor),
-            None => ev,
-        };
+        let ev = self
+            .tracker
+            .evidence(&nodes, &degrees, silhouette, self.standing_on())?;
         let hint = self.height_hint(points);
         let fit = self.tracker.step(&ev, hint)?;
-        let confidence = self.confidence(&fit, &ev);
         self.last_ev = Some(ev);
         let t2 = Instant::now();
         let skeleton = (fit.status != TrackStatus::NoPerson).then(|| {
@@ -300,7 +292,7 @@ impl Pipeline {
             status: fit.status,
             skeleton,
             fitness: fit.cost,
-            confidence,
+            confidence: fit.confidence,
             foreground_points: points.len(),
             nodes: nodes.len(),
             evaluations: fit.evaluations,
@@ -343,34 +335,6 @@ impl Pipeline {
             }
         };
         (h.is_finite() && h > 0.5).then_some(h)
-    }
-
-    fn confidence(&self, fit: &Fit, ev: &Evidence) -> [f32; 16] {
-        let mut conf = [0.0f32; 16];
-        if fit.status == TrackStatus::NoPerson || ev.node_count() == 0 {
-            return conf;
-        }
-        let body = self.tracker.body();
-        let support = link_support(
-            &self.params.tracker.fitness,
-            body,
-            self.tracker.height(),
-            &fit.points,
-            ev,
-        );
-        let expected = (ev.node_count() as f32 / body.links().len() as f32 * 0.25).max(1.0);
-        for (k, l) in body.links().iter().enumerate() {
-            let s =
-                (support.nodes[k] as f32 / expected).min(1.0) * (-support.coverage[k] / 0.05).exp();
-            for idx in [l.from, l.to] {
-                if idx < 16 {
-                    conf[idx] = conf[idx].max(s);
-                }
-            }
-        }
-        let overall = if fit.status.is_tracked() { 1.0 } else { 0.5 };
-        conf.iter_mut().for_each(|c| *c *= overall);
-        conf
     }
 }
 

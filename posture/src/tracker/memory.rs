@@ -1,0 +1,262 @@
+//! The tracker's memory of past frames, and the candidate fits that would
+//! replace it. A search reads a [`Memory`] and returns a [`Candidate`] that
+//! carries the memory the frame leaves if that candidate is kept; the
+//! tracker commits the kept candidate's memory once, at the end of the
+//! frame. A candidate that is not kept leaves nothing behind.
+
+use std::collections::VecDeque;
+
+use glam::Vec3;
+
+use super::layout::{standing, Full, HEADING, ROOT, SCALES};
+use super::size::{BodySize, DEFAULT_HEIGHT};
+use super::TrackStatus;
+use crate::body::{N_ANGLES, N_LENGTHS, N_ROOT};
+use crate::Error;
+
+/// What the tracker remembers from frame to frame.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Memory {
+    /// The body height in use and the base lengths for it.
+    pub size: BodySize,
+    /// Estimated length scales (after the initial step).
+    pub scales: Option<[f32; N_LENGTHS]>,
+    /// The last frame's fit.
+    pub prev: Option<Full>,
+    /// The fit of the frame before, while tracking (the velocity of the
+    /// prediction).
+    pub prev2: Option<Full>,
+    /// Whether the person is lost (found again by a fresh search).
+    pub lost: bool,
+    /// Frames since the last fresh search of a poor fit.
+    pub since_recovery: usize,
+    /// Running mean of the cost of recent good tracked frames.
+    pub typical_cost: Option<f32>,
+    /// Heading of the last trusted fit.
+    pub last_heading: Option<f32>,
+    /// Frames since the last trusted fit.
+    pub since_trusted: usize,
+    /// Root positions of the recent tracked frames (walking direction).
+    pub walk: VecDeque<Vec3>,
+}
+
+impl Default for Memory {
+    fn default() -> Self {
+        Memory {
+            size: BodySize::of_height(DEFAULT_HEIGHT),
+            scales: None,
+            prev: None,
+            prev2: None,
+            lost: false,
+            since_recovery: 0,
+            typical_cost: None,
+            last_heading: None,
+            since_trusted: 0,
+            walk: VecDeque::new(),
+        }
+    }
+}
+
+/// A fit a search found, and the memory the frame leaves if it is kept.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Candidate {
+    /// The full parameter vector.
+    pub full: Full,
+    /// Its fitness (without the motion prior).
+    pub cost: f32,
+    /// What it is (lost when it costs too much).
+    pub status: TrackStatus,
+    /// Fitness evaluations spent on it (and on the candidates it beat).
+    pub evaluations: usize,
+    /// The memory after it.
+    pub memory: Memory,
+}
+
+impl Memory {
+    /// The memory at the start of a frame: one frame more since the last
+    /// trusted fit.
+    pub fn next_frame(&self) -> Memory {
+        Memory {
+            since_trusted: self.since_trusted.saturating_add(1),
+            ..self.clone()
+        }
+    }
+
+    /// The memory after a frame without a person: no velocity, and a person
+    /// seen before is lost.
+    pub fn without_person(&self) -> Memory {
+        Memory {
+            prev2: None,
+            lost: self.prev.is_some() || self.lost,
+            ..self.clone()
+        }
+    }
+
+    /// The memory after adopting `full` as the frame's fit of `status`
+    /// (already judged, see [`super::policy::judge`]): the last pose, lost
+    /// or not, and a trusted fit's heading. The velocity (`prev2`) is the
+    /// caller's.
+    pub fn adopted(&self, full: &Full, status: TrackStatus) -> Memory {
+        let mut m = self.clone();
+        m.lost = status == TrackStatus::Lost;
+        if status.is_tracked() {
+            m.last_heading = Some(full[HEADING]);
+            m.since_trusted = 0;
+        }
+        m.prev = Some(*full);
+        m
+    }
+
+    /// A candidate of this memory's fit `full` (this memory as it is).
+    pub fn candidate(
+        self,
+        full: Full,
+        cost: f32,
+        status: TrackStatus,
+        evaluations: usize,
+    ) -> Candidate {
+        Candidate {
+            full,
+            cost,
+            status,
+            evaluations,
+            memory: self,
+        }
+    }
+
+    /// The length scales in use (1 before the initial step).
+    pub fn scales_or_one(&self) -> [f32; N_LENGTHS] {
+        self.scales.unwrap_or([1.0; N_LENGTHS])
+    }
+
+    /// The link lengths in use (metres).
+    pub fn lengths(&self) -> [f32; N_LENGTHS] {
+        let s = self.scales_or_one();
+        std::array::from_fn(|i| self.size.base_lengths[i] * s[i])
+    }
+
+    /// A standing pose at `root_pos` with the lengths in use.
+    pub fn standing(&self, root_pos: Vec3) -> Full {
+        standing(root_pos, &self.scales_or_one())
+    }
+
+    /// The full parameter vector of a pose with the lengths in use.
+    pub fn pose_vector(
+        &self,
+        angles: &[f32; N_ANGLES],
+        root: &[f32; N_ROOT],
+    ) -> Result<Full, Error> {
+        if !angles.iter().chain(root).all(|v| v.is_finite()) {
+            return Err(Error::NonFinite {
+                what: "pose (angles or root)".into(),
+            });
+        }
+        let mut full = self.standing(Vec3::ZERO);
+        full[..N_ANGLES].copy_from_slice(angles);
+        full[ROOT..SCALES].copy_from_slice(root);
+        Ok(full)
+    }
+
+    /// The heading and half-width (radians) a fresh search covers: around
+    /// the last trusted heading while it is at most `frames` frames old,
+    /// else `None` (every heading).
+    pub fn heading_window(&self, frames: usize, half_width: f32) -> Option<(f32, f32)> {
+        let heading = self.last_heading?;
+        (self.since_trusted <= frames).then_some((heading, half_width))
+    }
+
+    /// The memory of a person just seen in `full`, trusted (see
+    /// [`super::Tracker::set_pose`]).
+    pub fn posed(&self, full: &Full) -> Memory {
+        Memory {
+            scales: Some(self.scales_or_one()),
+            prev: Some(*full),
+            prev2: None,
+            lost: false,
+            last_heading: Some(full[HEADING]),
+            since_trusted: 0,
+            walk: VecDeque::new(),
+            ..self.clone()
+        }
+    }
+
+    /// The memory without the person (the size stays).
+    pub fn forgotten(&self) -> Memory {
+        Memory {
+            prev: None,
+            prev2: None,
+            scales: None,
+            typical_cost: None,
+            last_heading: None,
+            lost: false,
+            walk: VecDeque::new(),
+            ..self.clone()
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pose(heading: f32) -> Full {
+        let mut f = standing(Vec3::new(0.0, 0.0, 2.0), &[1.0; N_LENGTHS]);
+        f[HEADING] = heading;
+        f
+    }
+
+    #[test]
+    fn adopting_a_trusted_fit_trusts_its_heading_and_a_lost_one_does_not() {
+        let m = Memory::default().next_frame().next_frame();
+        assert_eq!(m.since_trusted, 2);
+        let tracked = m.adopted(&pose(0.5), TrackStatus::Tracked);
+        assert_eq!(
+            (tracked.last_heading, tracked.since_trusted, tracked.lost),
+            (Some(0.5), 0, false)
+        );
+        assert_eq!(tracked.prev, Some(pose(0.5)));
+        let lost = tracked.adopted(&pose(1.0), TrackStatus::Lost);
+        assert_eq!((lost.last_heading, lost.lost), (Some(0.5), true));
+        assert_eq!(lost.prev, Some(pose(1.0)));
+        // The memory adopted from is unchanged.
+        assert_eq!(m.prev, None);
+        assert_eq!(m.since_trusted, 2);
+    }
+
+    #[test]
+    fn the_heading_window_lasts_its_frames() {
+        let mut m = Memory::default().adopted(&pose(0.25), TrackStatus::Tracked);
+        for _ in 0..3 {
+            m = m.next_frame();
+        }
+        assert_eq!(m.heading_window(3, 1.0), Some((0.25, 1.0)));
+        assert_eq!(m.heading_window(2, 1.0), None);
+        assert_eq!(Memory::default().heading_window(100, 1.0), None);
+    }
+
+    #[test]
+    fn a_frame_without_a_person_loses_a_person_seen_before() {
+        assert!(!Memory::default().without_person().lost);
+        let mut m = Memory::default().adopted(&pose(0.0), TrackStatus::Tracked);
+        m.prev2 = Some(pose(0.1));
+        let gone = m.without_person();
+        assert!(gone.lost);
+        assert_eq!(gone.prev2, None);
+        assert_eq!(gone.prev, m.prev);
+    }
+
+    #[test]
+    fn a_pose_vector_takes_the_lengths_in_use_and_rejects_nan() {
+        let mut m = Memory::default();
+        m.scales = Some([1.25; N_LENGTHS]);
+        let mut q = [0.0; N_ANGLES];
+        q[3] = 0.7;
+        let root = [0.1, 0.2, 2.0, 0.3, 0.0, 0.0];
+        let full = m.pose_vector(&q, &root).expect("finite");
+        assert_eq!(full[3], 0.7);
+        assert_eq!(full[ROOT..SCALES], root);
+        assert_eq!(full[SCALES..], [1.25; N_LENGTHS]);
+        q[0] = f32::NAN;
+        assert!(m.pose_vector(&q, &root).is_err());
+    }
+}

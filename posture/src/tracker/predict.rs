@@ -1,0 +1,122 @@
+//! The prediction step of a tracked person (the paper's section 4): the
+//! staged search from the predicted pose (and from the last pose), the
+//! leg-swap refit, the polish, then the second opinions: a fresh search
+//! for a poor fit, and a search turned about for a person walking
+//! backwards.
+
+use glam::Vec3;
+
+use super::layout::{Full, HEADING, SCALES};
+use super::memory::{Candidate, Memory};
+use super::policy::{cheaper_start, check_cost, turned_is_kept, walks_backwards};
+use super::search::{facing, Reach, Searcher};
+use super::TrackStatus;
+use crate::Error;
+
+impl Searcher<'_> {
+    /// The prediction centre of `memory`: its last pose, plus
+    /// [`super::TrackerParams::velocity_damping`] of the change from the
+    /// pose before (damped constant velocity); and the last pose.
+    fn prediction(&self, memory: &Memory) -> (Full, Full) {
+        let prev = memory.prev.unwrap_or_else(|| memory.standing(Vec3::ZERO));
+        let mut centre = prev;
+        if let Some(p2) = memory.prev2 {
+            for i in 0..SCALES {
+                centre[i] += self.engine.params.velocity_damping * (prev[i] - p2[i]);
+            }
+        }
+        (centre, prev)
+    }
+
+    /// Fits a frame of a tracked person from `memory` (`centroid` the
+    /// nodes' centroid).
+    pub fn predict(&mut self, memory: &Memory, centroid: Vec3) -> Result<Candidate, Error> {
+        let params = &self.engine.params;
+        let (centre, prev) = self.prediction(memory);
+        let mut fit = self.refine(memory, centre, 0, TrackStatus::Tracked, Reach::Near)?;
+        if params.prediction_starts > 1 && centre != prev {
+            // The constant-position start, searched from the same memory;
+            // the cheaper of the two fits stands.
+            let second = self.refine(memory, prev, 0, TrackStatus::Tracked, Reach::Near)?;
+            fit = cheaper_start(fit, second);
+        }
+        if params.leg_swap {
+            fit = self.leg_swap(fit, TrackStatus::Tracked)?;
+        }
+        let mut fit = self.polish(fit, TrackStatus::Tracked)?;
+        let m = &mut fit.memory;
+        m.since_recovery = m.since_recovery.saturating_add(1);
+        let check = check_cost(
+            fit.cost,
+            m.typical_cost,
+            params.recover_cost,
+            params.recover_ratio,
+        );
+        m.typical_cost = check.typical;
+        if !check.poor || m.since_recovery < params.recover_every {
+            return self.turn_if_walking_backwards(fit, centroid);
+        }
+        m.since_recovery = 0;
+        self.second_opinion(fit, centroid)
+    }
+
+    /// A poor fit also gets a fresh search from a standing pose, and the
+    /// better of the two is kept (a local search cannot leave a wrong
+    /// basin). The fresh search's trusted heading stays even when its fit
+    /// does not (as the tracker has always done).
+    fn second_opinion(&mut self, mut fit: Candidate, centroid: Vec3) -> Result<Candidate, Error> {
+        let mut again = self.reacquire(&fit.memory, centroid)?;
+        if again.cost < fit.cost {
+            again.evaluations += fit.evaluations;
+            return Ok(again);
+        }
+        fit.memory.last_heading = again.memory.last_heading;
+        fit.memory.since_trusted = again.memory.since_trusted;
+        fit.evaluations += again.evaluations;
+        Ok(fit)
+    }
+
+    /// Keeps the walking direction of tracked frames; a person walking
+    /// backwards (see [`super::TrackerParams::walk_flip_distance`]) is
+    /// searched afresh turned about, and the turned fit kept unless it costs
+    /// clearly more ([`super::policy::WALK_FLIP_COST_RATIO`]).
+    fn turn_if_walking_backwards(
+        &mut self,
+        mut fit: Candidate,
+        centroid: Vec3,
+    ) -> Result<Candidate, Error> {
+        let params = &self.engine.params;
+        let limit = params.walk_flip_distance;
+        if limit <= 0.0 || fit.status != TrackStatus::Tracked {
+            fit.memory.walk.clear();
+            return Ok(fit);
+        }
+        let body = &self.engine.body;
+        let (forward, at) = facing(body, &fit.full);
+        let walk = &mut fit.memory.walk;
+        walk.push_back(at);
+        while walk.len() > params.walk_window.max(2) {
+            walk.pop_front();
+        }
+        let up = body.base() * Vec3::Z;
+        if !walks_backwards(walk, up, forward, limit) {
+            return Ok(fit);
+        }
+        walk.clear();
+        let turned_about = Memory {
+            last_heading: Some(fit.full[HEADING] + std::f32::consts::PI),
+            since_trusted: 0,
+            ..fit.memory.clone()
+        };
+        let mut turned = self.reacquire(&turned_about, centroid)?;
+        turned.evaluations += fit.evaluations;
+        if turned_is_kept(turned.cost, fit.cost) {
+            turned.memory.prev2 = None;
+            return Ok(turned);
+        }
+        Ok(Candidate {
+            evaluations: turned.evaluations,
+            ..fit
+        })
+    }
+}
