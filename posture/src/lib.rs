@@ -51,4 +51,6 @@ pub use synth::{
     RenderConfig, RenderSummary, RenderedFrame, SyntheticScene, DETACHED_FIRST_FRAME_JUMP,
     EXAMPLE_BVH, HEAD_CENTRE_ABOVE_HEAD_BONE,
 };
-pub use tracker::{Fit, TrackStatus, Tracker, TrackerParams};
+pub use tracker::{
+    CheckedTrackerParams, Fit, TrackStatus, Tracker, TrackerParams, TrackerParamsError,
+};

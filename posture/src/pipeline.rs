@@ -1,5 +1,12 @@
 //! The whole system of the paper's Fig. 1: foreground extraction, a GNG-U2
 //! graph kept across frames, and the skeleton fitted by PSO.
+//!
+//! Each frame flows one way: depth frame -> foreground (points and
+//! silhouette) -> graph (nodes and degrees) -> tracker (which builds its
+//! evidence, [`Tracker::evidence`], and fits it) -> skeleton with per-joint
+//! confidence ([`crate::Fit`]) -> the caller's condition stage (see
+//! [`crate::run`]). The pipeline asks the tracker only for what it offers
+//! ([`Tracker::min_points`], [`Tracker::evidence`], [`Tracker::step`]).
 
 use std::time::Instant;
 
@@ -251,31 +258,9 @@ impl Pipeline {
         let t0 = Instant::now();
         self.cloud.clear();
         self.cloud.extend(points.iter().map(|p| p.to_array()));
-        let min_points = self.tracker.min_points();
-        if self.cloud.len() >= min_points {
-            let signals = if self.grown {
-                self.params.signals_per_frame
-            } else {
-                self.params.initial_signals
-            };
-            self.gng
-                .train(&self.cloud, Stop::Signals(signals), &mut self.rng)?;
-            self.grown = true;
-        } else if self.grown {
-            // Nobody in view: forget the graph, so that a person who comes
-            // back is learned afresh rather than from stale nodes.
-            self.gng = Gng3::new(self.params.gng.clone())?;
-            self.grown = false;
-        }
+        self.train_graph()?;
         let t1 = Instant::now();
-        let (nodes, degrees): (Vec<Vec3>, Vec<usize>) = if self.cloud.len() >= min_points {
-            self.gng
-                .nodes()
-                .map(|n| (Vec3::from_array(n.position()), n.degree()))
-                .unzip()
-        } else {
-            (Vec::new(), Vec::new())
-        };
+        let (nodes, degrees) = self.graph_nodes();
         let ev = self
             .tracker
             .evidence(&nodes, &degrees, silhouette, self.standing_on())?;
@@ -283,11 +268,7 @@ impl Pipeline {
         let fit = self.tracker.step(&ev, hint)?;
         self.last_ev = Some(ev);
         let t2 = Instant::now();
-        let skeleton = (fit.status != TrackStatus::NoPerson).then(|| {
-            let mut joints = [Vec3::ZERO; 16];
-            joints.copy_from_slice(&fit.points[..16]);
-            Skeleton { joints }
-        });
+        let skeleton = fit.skeleton();
         Ok(FrameOutput {
             status: fit.status,
             skeleton,
@@ -304,6 +285,39 @@ impl Pipeline {
                 total_ms: 0.0,
             },
         })
+    }
+
+    /// The graph stage: trains the GNG on the cloud, or forgets it when the
+    /// cloud is too small for a person (see [`Tracker::min_points`]), so
+    /// that a person who comes back is learned afresh rather than from
+    /// stale nodes.
+    fn train_graph(&mut self) -> Result<(), Error> {
+        if self.cloud.len() >= self.tracker.min_points() {
+            let signals = if self.grown {
+                self.params.signals_per_frame
+            } else {
+                self.params.initial_signals
+            };
+            self.gng
+                .train(&self.cloud, Stop::Signals(signals), &mut self.rng)?;
+            self.grown = true;
+        } else if self.grown {
+            self.gng = Gng3::new(self.params.gng.clone())?;
+            self.grown = false;
+        }
+        Ok(())
+    }
+
+    /// The graph's nodes and their degrees, none when the cloud is too
+    /// small for a person.
+    fn graph_nodes(&self) -> (Vec<Vec3>, Vec<usize>) {
+        if self.cloud.len() < self.tracker.min_points() {
+            return (Vec::new(), Vec::new());
+        }
+        self.gng
+            .nodes()
+            .map(|n| (Vec3::from_array(n.position()), n.degree()))
+            .unzip()
     }
 
     /// The floor, when the person's cloud reaches down to the foreground's

@@ -187,10 +187,7 @@ fn invalid_tracker_settings_are_rejected() {
     ];
     for p in bad {
         assert!(
-            matches!(
-                Tracker::new(p.clone(), up),
-                Err(Error::InvalidParameter { .. })
-            ),
+            matches!(Tracker::new(p.clone(), up), Err(Error::TrackerParams(_))),
             "{p:?}"
         );
     }

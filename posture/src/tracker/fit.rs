@@ -5,6 +5,7 @@ use glam::Vec3;
 
 use crate::body::{BodyModel, N_ANGLES, N_LENGTHS, N_ROOT};
 use crate::fitness::{link_support, Evidence, FitnessParams};
+use crate::Skeleton;
 
 /// What the tracker did in a frame.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -52,6 +53,20 @@ pub struct Fit {
     /// Per-joint confidence in `[0, 1]`, indexed by [`crate::Joint::index`]
     /// (see [`confidence`]); all zero without a person.
     pub confidence: [f32; 16],
+}
+
+impl Fit {
+    /// The fitted skeleton (camera frame, metres), when a person was fitted
+    /// (also for a [`TrackStatus::Lost`] fit: then it is the best guess).
+    #[must_use]
+    pub fn skeleton(&self) -> Option<Skeleton> {
+        if self.status == TrackStatus::NoPerson {
+            return None;
+        }
+        let mut joints = [Vec3::ZERO; 16];
+        joints.copy_from_slice(self.points.get(..16)?);
+        Some(Skeleton { joints })
+    }
 }
 
 /// Mean coverage penalty (metres) at which a link's confidence has fallen

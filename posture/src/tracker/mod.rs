@@ -292,3 +292,6 @@ impl Tracker {
         Ok(self.fit_of(ev, &fit))
     }
 }
+
+#[cfg(test)]
+mod tests;

@@ -279,7 +279,12 @@ impl Searcher<'_> {
 
     /// The fixed part of the cost of `template` when only limb `li` moves,
     /// where the fitness form allows a partial cost (not the literal one).
-    fn limb_base(&self, size: &BodySize, template: &Full, li: usize) -> Option<PartialBase> {
+    pub(super) fn limb_base(
+        &self,
+        size: &BodySize,
+        template: &Full,
+        li: usize,
+    ) -> Option<PartialBase> {
         let e = self.engine;
         (e.params.fitness.form != FitnessForm::Literal).then(|| {
             PartialBase::new(

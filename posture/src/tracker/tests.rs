@@ -1,0 +1,173 @@
+//! Tests of the tracker's parts working together: a trial search leaves
+//! the memory alone, a frame commits the kept fit's, and the PSO problem's
+//! three ways to a cost agree.
+
+use pso::{Bounds, Problem};
+
+use super::layout::{singles, Full, LIMBS};
+use super::problem::{MotionPrior, PoseCost, PoseProblem};
+use super::*;
+
+/// Small swarms: the tests look at what the searches leave, not at how
+/// well they fit.
+fn quick() -> TrackerParams {
+    TrackerParams {
+        init_particles: 12,
+        init_iterations: 6,
+        particles: 6,
+        iterations: 4,
+        limb_particles: 4,
+        limb_iterations: 3,
+        ..TrackerParams::default()
+    }
+}
+
+/// A camera looking along +z with y down: up is -y.
+fn tracker() -> Tracker {
+    Tracker::new(quick(), Vec3::NEG_Y).expect("valid settings")
+}
+
+/// A pose 3 m in front of the camera, the left arm forward and the right
+/// knee bent.
+fn pose() -> ([f32; N_ANGLES], [f32; N_ROOT]) {
+    let mut q = [0.0; N_ANGLES];
+    q[LIMBS[0][0]] = 0.6;
+    q[LIMBS[3][3]] = 0.4;
+    (q, [0.0, 0.1, 3.0, 0.2, 0.0, 0.0])
+}
+
+fn full_of(t: &Tracker, q: &[f32; N_ANGLES], root: &[f32; N_ROOT]) -> Full {
+    t.memory.pose_vector(q, root).expect("finite pose")
+}
+
+/// Nodes spread along the links of a pose (every link, four apiece).
+fn evidence_of(t: &Tracker, q: &[f32; N_ANGLES], root: &[f32; N_ROOT]) -> Evidence {
+    let points = t.engine.points_of(&t.memory.size, &full_of(t, q, root));
+    let mut nodes = Vec::new();
+    for l in t.body().links() {
+        for k in 0..4 {
+            nodes.push(points[l.from].lerp(points[l.to], k as f32 / 4.0));
+        }
+    }
+    let degrees = vec![2; nodes.len()];
+    t.evidence(&nodes, &degrees, None, None)
+        .expect("finite nodes")
+}
+
+#[test]
+fn a_trial_search_leaves_the_memory_alone() {
+    let mut t = tracker();
+    let (q, root) = pose();
+    t.set_pose(&q, &root).expect("finite pose");
+    let ev = evidence_of(&t, &q, &root);
+    let before = t.memory.clone();
+    let mut start = q;
+    start[LIMBS[0][0]] = 0.2;
+    let fit = t.search_from(&ev, &start, &root).expect("a search");
+    assert_eq!(t.memory, before);
+    assert!(fit.cost.is_finite(), "{fit:?}");
+    assert_ne!(fit.angles, start, "the search moved nothing");
+    // A fresh search's candidate carries its own memory: its fit as the
+    // last pose, no velocity; the memory it started from stays as it was.
+    let centroid = ev.centroid().expect("nodes");
+    let mut search = Searcher {
+        engine: &t.engine,
+        ev: &ev,
+        rng: &mut t.rng,
+    };
+    let again = search.reacquire(&before, centroid).expect("a search");
+    assert_eq!(again.memory.prev, Some(again.full));
+    assert_eq!(again.memory.prev2, None);
+    assert_eq!(t.memory, before);
+}
+
+#[test]
+fn a_frame_commits_the_kept_fit_and_its_confidence() {
+    let mut t = tracker();
+    let (q, root) = pose();
+    t.set_pose(&q, &root).expect("finite pose");
+    let ev = evidence_of(&t, &q, &root);
+    let fit = t.step(&ev, None).expect("a frame");
+    assert_eq!(t.last_pose(), Some((fit.angles, fit.root)));
+    assert_eq!(
+        t.memory.since_trusted,
+        usize::from(!fit.status.is_tracked())
+    );
+    assert_eq!(t.memory.lost, fit.status == TrackStatus::Lost);
+    assert!(fit.confidence.iter().all(|c| (0.0..=1.0).contains(c)));
+    assert!(fit.confidence.iter().any(|&c| c > 0.0), "{fit:?}");
+}
+
+#[test]
+fn a_frame_without_a_person_keeps_the_pose_and_loses_the_person() {
+    let mut t = tracker();
+    let (q, root) = pose();
+    t.set_pose(&q, &root).expect("finite pose");
+    let empty = t.evidence(&[], &[], None, None).expect("no nodes");
+    let fit = t.step(&empty, None).expect("a frame");
+    assert_eq!(fit.status, TrackStatus::NoPerson);
+    assert_eq!(fit.confidence, [0.0; 16]);
+    assert!(t.memory.lost);
+    assert_eq!(t.last_pose(), Some((q, root)));
+    assert_eq!(t.memory.since_trusted, 1);
+}
+
+#[test]
+fn the_problems_single_batched_and_polishing_costs_agree() {
+    let t = tracker();
+    let (q, root) = pose();
+    let ev = evidence_of(&t, &q, &root);
+    let full = full_of(&t, &q, &root);
+    let size = t.memory.size;
+    let mut rng = Pcg64Mcg::seed_from_u64(3);
+    let search = Searcher {
+        engine: &t.engine,
+        ev: &ev,
+        rng: &mut rng,
+    };
+    for limb in [None, Some(1)] {
+        let free = match limb {
+            Some(li) => singles(LIMBS[li]),
+            None => singles(LIMBS[0].into_iter().chain([layout::ROOT])),
+        };
+        let centre: Vec<f64> = free.iter().map(|g| f64::from(full[g[0]])).collect();
+        let mut problem = PoseProblem::new(
+            PoseCost {
+                body: &t.engine.body,
+                ev: &ev,
+                fitness: &t.engine.params.fitness,
+                height: size.height,
+                base_lengths: size.base_lengths,
+                template: full,
+                free: &free,
+                partial: limb.and_then(|li| search.limb_base(&size, &full, li)),
+                prior: Some(MotionPrior {
+                    centre: centre.clone(),
+                    inv_spread: vec![4.0; free.len()],
+                    weight: 0.01,
+                }),
+            },
+            Bounds::new(vec![-3.0; free.len()], vec![3.0; free.len()]).expect("a box"),
+        );
+        let positions: Vec<f64> = (0..3)
+            .flat_map(|p| {
+                centre
+                    .iter()
+                    .enumerate()
+                    .map(move |(i, c)| c + 0.1 * (p + i) as f64)
+            })
+            .collect();
+        let d = free.len();
+        let single: Vec<f64> = positions.chunks_exact(d).map(|x| problem.cost(x)).collect();
+        let mut batched = vec![0.0; 3];
+        problem.cost_batch_below(&positions, &[f64::INFINITY; 3], &mut batched);
+        let polishing: Vec<f64> = positions
+            .chunks_exact(d)
+            .map(|x| f64::from(problem.eval(x)))
+            .collect();
+        assert_eq!(single, batched, "{limb:?}");
+        assert_eq!(single, polishing, "{limb:?}");
+        // Different poses, different costs: the free entries are used.
+        assert_ne!(single[0], single[2], "{limb:?}");
+    }
+}
