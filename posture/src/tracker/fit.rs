@@ -50,8 +50,11 @@ pub struct Fit {
     pub cost: f32,
     /// Fitness evaluations spent.
     pub evaluations: usize,
-    /// Per-joint confidence in `[0, 1]`, indexed by [`crate::Joint::index`]
-    /// (see [`confidence`]); all zero without a person.
+    /// Per-joint confidence in `[0, 1]`, indexed by [`crate::Joint::index`]:
+    /// for each link, the share of the nodes it explains (a quarter of an
+    /// even split over the links counts as full) times `exp(-coverage /
+    /// 5 cm)` of its mean coverage penalty; each joint takes the best of its
+    /// links; halved for a lost fit, all zero without a person.
     pub confidence: [f32; 16],
 }
 

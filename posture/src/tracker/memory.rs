@@ -247,8 +247,10 @@ mod tests {
 
     #[test]
     fn a_pose_vector_takes_the_lengths_in_use_and_rejects_nan() {
-        let mut m = Memory::default();
-        m.scales = Some([1.25; N_LENGTHS]);
+        let m = Memory {
+            scales: Some([1.25; N_LENGTHS]),
+            ..Memory::default()
+        };
         let mut q = [0.0; N_ANGLES];
         q[3] = 0.7;
         let root = [0.1, 0.2, 2.0, 0.3, 0.0, 0.0];

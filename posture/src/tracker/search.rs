@@ -139,6 +139,54 @@ impl Engine {
         )
     }
 
+    /// The fixed part of the cost of `template` when only limb `li` moves,
+    /// where the fitness form allows a partial cost (not the literal one).
+    fn limb_base(
+        &self,
+        ev: &Evidence,
+        size: &BodySize,
+        template: &Full,
+        li: usize,
+    ) -> Option<PartialBase> {
+        let e = self;
+        (e.params.fitness.form != FitnessForm::Literal).then(|| {
+            PartialBase::new(
+                &e.params.fitness,
+                &e.body,
+                size.height,
+                &e.points_of(size, template),
+                ev,
+                &e.body.limb_links(li),
+            )
+        })
+    }
+
+    /// The cost of a stage over the entries `free` of `template`: the
+    /// partial cost when only limb `limb` moves (see
+    /// [`Engine::limb_base`]), plus `prior`, against `ev`.
+    pub fn pose_cost<'b>(
+        &'b self,
+        ev: &'b Evidence,
+        size: &BodySize,
+        template: &Full,
+        free: &'b [Vec<usize>],
+        limb: Option<usize>,
+        prior: Option<MotionPrior>,
+    ) -> PoseCost<'b> {
+        let e = self;
+        PoseCost {
+            body: &e.body,
+            ev,
+            fitness: &e.params.fitness,
+            height: size.height,
+            base_lengths: size.base_lengths,
+            template: *template,
+            free,
+            partial: limb.and_then(|li| self.limb_base(ev, size, template, li)),
+            prior,
+        }
+    }
+
     /// The relaxed anatomical limits of angle `i`.
     fn angle_bounds(&self, i: usize) -> (f64, f64) {
         (f64::from(self.angle_lo[i]), f64::from(self.angle_hi[i]))
@@ -277,27 +325,6 @@ impl Searcher<'_> {
         self.run(size, centre, free, lo_hi, Some(&spread), which)
     }
 
-    /// The fixed part of the cost of `template` when only limb `li` moves,
-    /// where the fitness form allows a partial cost (not the literal one).
-    pub(super) fn limb_base(
-        &self,
-        size: &BodySize,
-        template: &Full,
-        li: usize,
-    ) -> Option<PartialBase> {
-        let e = self.engine;
-        (e.params.fitness.form != FitnessForm::Literal).then(|| {
-            PartialBase::new(
-                &e.params.fitness,
-                &e.body,
-                size.height,
-                &e.points_of(size, template),
-                self.ev,
-                &e.body.limb_links(li),
-            )
-        })
-    }
-
     /// The motion prior of a stage `which` that starts at `centre` with the
     /// spreads `spread`, if it has one: the root searches of the initial
     /// step and of the fresh searches (`Stage::Init`) have no prediction;
@@ -335,25 +362,16 @@ impl Searcher<'_> {
             .map(|(g, (&l, &h))| f64::from(template[g[0]]).clamp(l, h))
             .collect();
         let bounds = Bounds::new(lo, hi)?;
-        let partial = match which {
-            Stage::Limb(li) | Stage::WideLimb(li) => self.limb_base(size, template, li),
+        let limb = match which {
+            Stage::Limb(li) | Stage::WideLimb(li) => Some(li),
             _ => None,
         };
+        let prior = self.prior(which, &centre, spread);
+        let cost = self
+            .engine
+            .pose_cost(self.ev, size, template, free, limb, prior);
+        let mut problem = PoseProblem::new(cost, bounds);
         let e = self.engine;
-        let mut problem = PoseProblem::new(
-            PoseCost {
-                body: &e.body,
-                ev: self.ev,
-                fitness: &e.params.fitness,
-                height: size.height,
-                base_lengths: size.base_lengths,
-                template: *template,
-                free,
-                partial,
-                prior: self.prior(which, &centre, spread),
-            },
-            bounds,
-        );
         let pso = match which {
             Stage::Init | Stage::WideLimb(_) => &e.init_pso,
             Stage::Body => &e.track_pso,
@@ -467,9 +485,10 @@ impl Searcher<'_> {
 
     /// One round of [`Searcher::polish`] over the entries `idx` of `start`
     /// (angles step `step` radians, positions `step * POLISH_METRES_PER_RAD`
-    /// metres); `limb` names the limb when only its links move. `cost` of
-    /// the result is that of `start`'s search, not exact (abandoned
-    /// evaluations).
+    /// metres); `limb` names the limb when only its links move. The
+    /// result's cost is the last kept move's (exact: a move is kept only
+    /// when its cost is below the current one, which an abandoned
+    /// evaluation never is).
     fn compass(
         &self,
         size: &BodySize,
@@ -489,22 +508,10 @@ impl Searcher<'_> {
                 }
             })
             .unzip();
-        let partial = limb.and_then(|li| self.limb_base(size, start, li));
-        let e = self.engine;
-        let mut problem = PoseProblem::new(
-            PoseCost {
-                body: &e.body,
-                ev: self.ev,
-                fitness: &e.params.fitness,
-                height: size.height,
-                base_lengths: size.base_lengths,
-                template: *start,
-                free: &free,
-                partial,
-                prior: None,
-            },
-            Bounds::new(lo.clone(), hi.clone())?,
-        );
+        let cost = self
+            .engine
+            .pose_cost(self.ev, size, start, &free, limb, None);
+        let mut problem = PoseProblem::new(cost, Bounds::new(lo.clone(), hi.clone())?);
         let mut x: Vec<f64> = idx.iter().map(|&i| f64::from(start[i])).collect();
         let mut c = problem.eval(&x);
         let mut evaluations = 1;

@@ -5,7 +5,7 @@
 use pso::{Bounds, Problem};
 
 use super::layout::{singles, Full, LIMBS};
-use super::problem::{MotionPrior, PoseCost, PoseProblem};
+use super::problem::{MotionPrior, PoseProblem};
 use super::*;
 
 /// Small swarms: the tests look at what the searches leave, not at how
@@ -54,12 +54,19 @@ fn evidence_of(t: &Tracker, q: &[f32; N_ANGLES], root: &[f32; N_ROOT]) -> Eviden
         .expect("finite nodes")
 }
 
-#[test]
-fn a_trial_search_leaves_the_memory_alone() {
+/// A tracker that last saw [`pose`], and evidence of that pose.
+fn posed() -> (Tracker, Evidence) {
     let mut t = tracker();
     let (q, root) = pose();
     t.set_pose(&q, &root).expect("finite pose");
     let ev = evidence_of(&t, &q, &root);
+    (t, ev)
+}
+
+#[test]
+fn a_trial_search_leaves_the_memory_alone() {
+    let (mut t, ev) = posed();
+    let (q, root) = pose();
     let before = t.memory.clone();
     let mut start = q;
     start[LIMBS[0][0]] = 0.2;
@@ -83,10 +90,7 @@ fn a_trial_search_leaves_the_memory_alone() {
 
 #[test]
 fn a_frame_commits_the_kept_fit_and_its_confidence() {
-    let mut t = tracker();
-    let (q, root) = pose();
-    t.set_pose(&q, &root).expect("finite pose");
-    let ev = evidence_of(&t, &q, &root);
+    let (mut t, ev) = posed();
     let fit = t.step(&ev, None).expect("a frame");
     assert_eq!(t.last_pose(), Some((fit.angles, fit.root)));
     assert_eq!(
@@ -100,9 +104,8 @@ fn a_frame_commits_the_kept_fit_and_its_confidence() {
 
 #[test]
 fn a_frame_without_a_person_keeps_the_pose_and_loses_the_person() {
-    let mut t = tracker();
+    let (mut t, _) = posed();
     let (q, root) = pose();
-    t.set_pose(&q, &root).expect("finite pose");
     let empty = t.evidence(&[], &[], None, None).expect("no nodes");
     let fit = t.step(&empty, None).expect("a frame");
     assert_eq!(fit.status, TrackStatus::NoPerson);
@@ -119,34 +122,22 @@ fn the_problems_single_batched_and_polishing_costs_agree() {
     let ev = evidence_of(&t, &q, &root);
     let full = full_of(&t, &q, &root);
     let size = t.memory.size;
-    let mut rng = Pcg64Mcg::seed_from_u64(3);
-    let search = Searcher {
-        engine: &t.engine,
-        ev: &ev,
-        rng: &mut rng,
-    };
     for limb in [None, Some(1)] {
         let free = match limb {
             Some(li) => singles(LIMBS[li]),
             None => singles(LIMBS[0].into_iter().chain([layout::ROOT])),
         };
         let centre: Vec<f64> = free.iter().map(|g| f64::from(full[g[0]])).collect();
+        let prior = MotionPrior {
+            centre: centre.clone(),
+            inv_spread: vec![4.0; free.len()],
+            weight: 0.01,
+        };
+        let cost = t
+            .engine
+            .pose_cost(&ev, &size, &full, &free, limb, Some(prior));
         let mut problem = PoseProblem::new(
-            PoseCost {
-                body: &t.engine.body,
-                ev: &ev,
-                fitness: &t.engine.params.fitness,
-                height: size.height,
-                base_lengths: size.base_lengths,
-                template: full,
-                free: &free,
-                partial: limb.and_then(|li| search.limb_base(&size, &full, li)),
-                prior: Some(MotionPrior {
-                    centre: centre.clone(),
-                    inv_spread: vec![4.0; free.len()],
-                    weight: 0.01,
-                }),
-            },
+            cost,
             Bounds::new(vec![-3.0; free.len()], vec![3.0; free.len()]).expect("a box"),
         );
         let positions: Vec<f64> = (0..3)
