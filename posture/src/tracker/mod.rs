@@ -23,15 +23,26 @@
 //! standing pose, within a heading window around the last trusted heading; a
 //! fit whose cost stays high is declared lost, and a lost person is found
 //! again from a standing pose without needing a T-pose.
-
 //!
-//! The parts: [`params`](TrackerParams) (the settings and their check),
-//! `layout` (the parameter vector), `problem` (the PSO problem of a stage),
-//! `search` (the stages, the leg-swap refit, the polish), `fresh` (the
-//! initial step and the fresh search), `predict` (the prediction step and
-//! its second opinions), `policy` (which candidate is kept), `memory` (what
-//! is remembered from frame to frame, committed once per frame) and `fit`
-//! (the result, with its per-joint confidence).
+//! # The parts
+//!
+//! - `params`: [`TrackerParams`] and their check into
+//!   [`CheckedTrackerParams`] ([`TrackerParamsError`]).
+//! - `layout`: the parameter vector (angles, root, length scales; the
+//!   limbs' angles from [`dh_skeleton::HumanModel::LIMB_ANGLES`]).
+//! - `size`: the height and the average-adult base lengths.
+//! - `problem`: the PSO problem of one search stage.
+//! - `search`: one swarm run, the staged search, the leg-swap refit and
+//!   the polish; `fresh`: the initial step and the fresh search from a
+//!   standing pose; `predict`: the prediction step and its second opinions.
+//! - `policy`: which candidate is kept, and when a second opinion is due.
+//! - `memory`: what is remembered from frame to frame. Every search reads
+//!   a memory and returns a candidate carrying the memory it would leave;
+//!   [`Tracker::step`] commits the kept one's, once per frame.
+//! - `fit`: the result, [`Fit`], with its per-joint confidence.
+//!
+//! The arrows point one way: `predict` and `fresh` use `search`, which
+//! uses `problem`, `policy` and `memory`; all use `layout`.
 
 mod fit;
 mod fresh;
