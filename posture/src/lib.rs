@@ -16,7 +16,6 @@ pub mod foreground;
 mod label;
 pub mod pipeline;
 mod plane;
-pub mod proposal;
 pub mod run;
 mod sequence;
 mod skeleton;
@@ -52,4 +51,6 @@ pub use synth::{
     RenderConfig, RenderSummary, RenderedFrame, SyntheticScene, DETACHED_FIRST_FRAME_JUMP,
     EXAMPLE_BVH, HEAD_CENTRE_ABOVE_HEAD_BONE,
 };
-pub use tracker::{Fit, TrackStatus, Tracker, TrackerParams};
+pub use tracker::{
+    CheckedTrackerParams, Fit, TrackStatus, Tracker, TrackerParams, TrackerParamsError,
+};

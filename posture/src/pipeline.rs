@@ -1,5 +1,12 @@
 //! The whole system of the paper's Fig. 1: foreground extraction, a GNG-U2
 //! graph kept across frames, and the skeleton fitted by PSO.
+//!
+//! Each frame flows one way: depth frame -> foreground (points and
+//! silhouette) -> graph (nodes and degrees) -> tracker (which builds its
+//! evidence, [`Tracker::evidence`], and fits it) -> skeleton with per-joint
+//! confidence ([`crate::Fit`]) -> the caller's condition stage (see
+//! [`crate::run`]). The pipeline asks the tracker only for what it offers
+//! ([`Tracker::min_points`], [`Tracker::evidence`], [`Tracker::step`]).
 
 use std::time::Instant;
 
@@ -9,9 +16,9 @@ use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;
 
 use crate::condition::{estimate_floor, FloorParams};
-use crate::fitness::{link_support, Evidence, Silhouette};
+use crate::fitness::{Evidence, Silhouette};
 use crate::foreground::{BackgroundModel, Foreground, ForegroundExtractor, ForegroundParams};
-use crate::tracker::{Fit, TrackStatus, Tracker, TrackerParams};
+use crate::tracker::{TrackStatus, Tracker, TrackerParams};
 use crate::{DepthImage, Error, Intrinsics, Plane, Sequence, Skeleton};
 
 /// Settings of the whole pipeline. `Default` is the measured configuration
@@ -251,54 +258,22 @@ impl Pipeline {
         let t0 = Instant::now();
         self.cloud.clear();
         self.cloud.extend(points.iter().map(|p| p.to_array()));
-        let min_points = self.params.tracker.min_nodes.max(2);
-        if self.cloud.len() >= min_points {
-            let signals = if self.grown {
-                self.params.signals_per_frame
-            } else {
-                self.params.initial_signals
-            };
-            self.gng
-                .train(&self.cloud, Stop::Signals(signals), &mut self.rng)?;
-            self.grown = true;
-        } else if self.grown {
-            // Nobody in view: forget the graph, so that a person who comes
-            // back is learned afresh rather than from stale nodes.
-            self.gng = Gng3::new(self.params.gng.clone())?;
-            self.grown = false;
-        }
+        self.train_graph()?;
         let t1 = Instant::now();
-        let (nodes, degrees): (Vec<Vec3>, Vec<usize>) = if self.cloud.len() >= min_points {
-            self.gng
-                .nodes()
-                .map(|n| (Vec3::from_array(n.position()), n.degree()))
-                .unzip()
-        } else {
-            (Vec::new(), Vec::new())
-        };
-        let ev = Evidence::new(
-            &nodes,
-            &degrees,
-            self.params.tracker.fitness.weighting,
-            silhouette,
-        )?;
-        let ev = match self.standing_on() {
-            Some(floor) => ev.with_ground(floor),
-            None => ev,
-        };
+        let (nodes, degrees) = self.graph_nodes();
+        let ev = self
+            .tracker
+            .evidence(&nodes, &degrees, silhouette, self.standing_on())?;
         let hint = self.height_hint(points);
         let fit = self.tracker.step(&ev, hint)?;
-        let confidence = self.confidence(&fit, &ev);
         self.last_ev = Some(ev);
         let t2 = Instant::now();
-        let skeleton = (fit.status != TrackStatus::NoPerson).then(|| Skeleton {
-            joints: self.tracker.body().skeleton_joints(&fit.points),
-        });
+        let skeleton = fit.skeleton(self.tracker.body());
         Ok(FrameOutput {
             status: fit.status,
             skeleton,
             fitness: fit.cost,
-            confidence,
+            confidence: fit.confidence,
             foreground_points: points.len(),
             nodes: nodes.len(),
             evaluations: fit.evaluations,
@@ -310,6 +285,39 @@ impl Pipeline {
                 total_ms: 0.0,
             },
         })
+    }
+
+    /// The graph stage: trains the GNG on the cloud, or forgets it when the
+    /// cloud is too small for a person (see [`Tracker::min_points`]), so
+    /// that a person who comes back is learned afresh rather than from
+    /// stale nodes.
+    fn train_graph(&mut self) -> Result<(), Error> {
+        if self.cloud.len() >= self.tracker.min_points() {
+            let signals = if self.grown {
+                self.params.signals_per_frame
+            } else {
+                self.params.initial_signals
+            };
+            self.gng
+                .train(&self.cloud, Stop::Signals(signals), &mut self.rng)?;
+            self.grown = true;
+        } else if self.grown {
+            self.gng = Gng3::new(self.params.gng.clone())?;
+            self.grown = false;
+        }
+        Ok(())
+    }
+
+    /// The graph's nodes and their degrees, none when the cloud is too
+    /// small for a person.
+    fn graph_nodes(&self) -> (Vec<Vec3>, Vec<usize>) {
+        if self.cloud.len() < self.tracker.min_points() {
+            return (Vec::new(), Vec::new());
+        }
+        self.gng
+            .nodes()
+            .map(|n| (Vec3::from_array(n.position()), n.degree()))
+            .unzip()
     }
 
     /// The floor, when the person's cloud reaches down to the foreground's
@@ -341,34 +349,6 @@ impl Pipeline {
             }
         };
         (h.is_finite() && h > 0.5).then_some(h)
-    }
-
-    fn confidence(&self, fit: &Fit, ev: &Evidence) -> [f32; 16] {
-        let mut conf = [0.0f32; 16];
-        if fit.status == TrackStatus::NoPerson || ev.node_count() == 0 {
-            return conf;
-        }
-        let body = self.tracker.body();
-        let support = link_support(
-            &self.params.tracker.fitness,
-            body,
-            self.tracker.height(),
-            &fit.points,
-            ev,
-        );
-        let expected = (ev.node_count() as f32 / body.links().len() as f32 * 0.25).max(1.0);
-        for (k, l) in body.links().iter().enumerate() {
-            let s =
-                (support.nodes[k] as f32 / expected).min(1.0) * (-support.coverage[k] / 0.05).exp();
-            for idx in [l.from, l.to] {
-                if idx < 16 {
-                    conf[idx] = conf[idx].max(s);
-                }
-            }
-        }
-        let overall = if fit.status.is_tracked() { 1.0 } else { 0.5 };
-        conf.iter_mut().for_each(|c| *c *= overall);
-        conf
     }
 }
 

@@ -39,11 +39,11 @@ const HAND_POINT: f32 = 0.6;
 
 /// A place an arm's hand could be: `limb` 0 is the left arm, 1 the right.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ArmProposal {
+pub(super) struct ArmProposal {
     /// 0 left arm, 1 right arm.
-    pub limb: usize,
+    pub(super) limb: usize,
     /// The node the hand should reach, camera frame, metres.
-    pub target: Vec3,
+    pub(super) target: Vec3,
 }
 
 /// Distance from `p` to the segment `a`-`b`.
@@ -57,7 +57,7 @@ fn segment_distance(p: Vec3, a: Vec3, b: Vec3) -> f32 {
 /// ([`BodyModel::points`]) and `height` the body height the link radii
 /// scale with.
 #[must_use]
-pub fn arm_proposals(
+pub(super) fn arm_proposals(
     body: &BodyModel,
     height: f32,
     points: &[Vec3],
@@ -121,7 +121,7 @@ pub fn arm_proposals(
 /// straight, the elbow bent a right angle), deterministic. Returns the
 /// angles and the distance left, metres.
 #[must_use]
-pub fn reach_with_arm(
+pub(super) fn reach_with_arm(
     body: &BodyModel,
     pose: (&[f32; N_ANGLES], &[f32; N_LENGTHS], &[f32; N_ROOT]),
     limb: usize,
