@@ -88,8 +88,10 @@ pub fn track_sequence(
         .fps
         .filter(|f| f.is_finite() && *f > 0.0)
         .unwrap_or(DEFAULT_FPS);
+    // A slow sequence (5 fps) still measures the velocity over two frames.
     let mut detector = FallDetector::new(FallParams {
         fps: fps as f32,
+        velocity_window_s: params.fall.velocity_window_s.max(2.0 / fps as f32),
         ..params.fall
     })?;
     let floor = pipeline.floor();
