@@ -27,6 +27,16 @@ use crate::Error;
 /// times.
 const INIT_HEADINGS: [f32; 3] = [0.0, 90.0, -90.0];
 
+/// Half-width (radians) of the headings a fresh search covers when no
+/// recent heading is trusted (a person found again after a gap, or not yet
+/// found): facing the camera or turned up to 110 degrees away from it. The
+/// fitness does not tell front from back, so a search over every heading
+/// returns a person facing the camera turned about (mirrored: left and right
+/// swapped) about as often as not; people mostly face a camera that watches
+/// them, and one walking away is turned about by the walking-direction check
+/// ([`super::TrackerParams::walk_flip_distance`]).
+const UNKNOWN_HEADING: f64 = 110.0 * std::f64::consts::PI / 180.0;
+
 /// Width across the view, as a share of the person's height, above which
 /// the shoulders' band of nodes counts as a person facing the camera (or
 /// turned away) rather than a side (see [`shows_shoulder_width`]).
@@ -225,7 +235,7 @@ impl Searcher<'_> {
             match (i, window) {
                 _ if i < HEADING => (c - 0.6, c + 0.6),
                 (HEADING, Some((h, w))) => (f64::from(h - w), f64::from(h + w)),
-                (HEADING, None) => (-std::f64::consts::PI, std::f64::consts::PI),
+                (HEADING, None) => (-UNKNOWN_HEADING, UNKNOWN_HEADING),
                 _ => (-1.7, 1.7),
             }
         };

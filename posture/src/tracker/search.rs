@@ -25,6 +25,10 @@ use crate::Error;
 /// 1.6 cm.
 const POLISH_METRES_PER_RAD: f32 = 0.3;
 
+/// How far (radians) the wide first stage of a fresh search may turn the
+/// heading its root search found: a quarter turn.
+const FRESH_TURN: f64 = std::f64::consts::FRAC_PI_2;
+
 /// How far [`Searcher::refine`] searches from its starting pose.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(super) enum Reach {
@@ -314,6 +318,11 @@ impl Searcher<'_> {
             match slot(i) {
                 Slot::Angle => engine.angle_bounds(i),
                 Slot::Position => (ci - 0.5, ci + 0.5),
+                // The wide first stage of a fresh search starts from a
+                // heading its root search chose; turning the body about
+                // there only trades front for back, which the fitness
+                // cannot tell apart (a mirrored fit).
+                Slot::Heading if which == Stage::Init => (ci - FRESH_TURN, ci + FRESH_TURN),
                 Slot::Heading => (ci - std::f64::consts::PI, ci + std::f64::consts::PI),
                 Slot::Tilt | Slot::Scale => (-1.9, 1.9),
             }
