@@ -3,8 +3,8 @@
 
 use std::time::Instant;
 
-use posture::synth::{Bvh, RenderConfig, SyntheticScene};
 use posture::{foreground::BackgroundModel, Pipeline, PipelineParams};
+use posture_synth::{Bvh, RenderConfig, SyntheticScene};
 
 /// A rendered clip held in memory: the bundled walk of `posture demo`.
 pub struct Clip {

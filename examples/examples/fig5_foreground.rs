@@ -14,13 +14,13 @@
 //! cargo run --release -p posture-examples --example fig5_foreground [-- --out <dir>]
 //! ```
 
-use posture::synth::SyntheticScene;
 use posture::{
     median_filter, BackgroundModel, DepthImage, ForegroundExtractor, ForegroundParams, Intrinsics,
     Plane,
 };
 use posture_examples::draw::Canvas;
 use posture_examples::figures::{self, Rect, Sheet, INK};
+use posture_synth::SyntheticScene;
 
 /// The UR Fall frame shown (source numbering; the person walks in the room).
 const URFD_FRAME: u64 = 50;

@@ -24,11 +24,11 @@
 use std::ops::Range;
 
 use gng::Snapshot;
-use posture::synth::RenderConfig;
 use posture::{Foreground, Intrinsics, Joint, JointSet, Pipeline, PipelineParams, Skeleton};
 use posture::{Plane, TrackStatus};
 use posture_examples::draw::{self, Canvas};
 use posture_examples::figures::{self, Clip, Rect, Sheet, View, FITTED, INK, TRUTH};
+use posture_synth::RenderConfig;
 
 /// Size of one sub-panel (fitted or truth).
 const PW: u32 = 150;

@@ -19,6 +19,9 @@ pub enum CliError {
     /// The library failed.
     #[error(transparent)]
     Posture(#[from] posture::Error),
+    /// The synthetic depth camera failed.
+    #[error(transparent)]
+    Synth(#[from] posture_synth::Error),
     /// Writing output failed.
     #[error("{path}: {source}")]
     Io {

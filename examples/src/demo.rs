@@ -5,8 +5,8 @@ use std::path::Path;
 use std::time::Instant;
 
 use posture::eval::Accuracy;
-use posture::synth::{rerender_sequence, Bvh, RenderConfig};
 use posture::{Joint, Pipeline, Sequence};
+use posture_synth::{rerender_sequence, Bvh, RenderConfig};
 
 use crate::cli::{Args, CliError};
 use crate::draw::{self, Canvas};

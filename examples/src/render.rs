@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use posture::synth::{render_sequence, Bvh, GroundTruth, NoiseModel, RenderConfig};
+use posture_synth::{render_sequence, Bvh, GroundTruth, NoiseModel, RenderConfig};
 
 use crate::cli::{Args, CliError};
 

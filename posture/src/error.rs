@@ -79,24 +79,6 @@ pub enum Error {
         /// What was wrong.
         reason: String,
     },
-    /// A BVH motion file that cannot be parsed.
-    #[error("{path}:{line}: bad BVH: {reason}")]
-    Bvh {
-        /// The BVH file (or `<memory>`).
-        path: PathBuf,
-        /// 1-based line number.
-        line: usize,
-        /// What was wrong.
-        reason: String,
-    },
-    /// A BVH hierarchy that lacks a bone the 16-joint mapping needs.
-    #[error("{path}: BVH skeleton cannot be mapped to the 16 joints: {reason}")]
-    BvhBones {
-        /// The BVH file (or `<memory>`).
-        path: PathBuf,
-        /// Which bone is missing or unusable.
-        reason: String,
-    },
     /// A depth image (file or frame to write) whose size is not the required one.
     #[error("{path}: image is {width}x{height}, expected {expected_width}x{expected_height}")]
     FrameSize {

@@ -19,7 +19,6 @@ mod plane;
 pub mod run;
 mod sequence;
 mod skeleton;
-pub mod synth;
 pub mod tracker;
 
 pub use camera::Intrinsics;
@@ -46,9 +45,4 @@ pub use sequence::{
     SequenceWriter, JOINTS_HEADER, LABELS_HEADER,
 };
 pub use skeleton::{JointSet, Skeleton};
-pub use synth::{
-    render_sequence, rerender_sequence, BodyShape, Bvh, CameraPlacement, GroundTruth, NoiseModel,
-    RenderConfig, RenderSummary, RenderedFrame, SyntheticScene, DETACHED_FIRST_FRAME_JUMP,
-    EXAMPLE_BVH, HEAD_CENTRE_ABOVE_HEAD_BONE,
-};
 pub use tracker::{Fit, TrackStatus, Tracker, TrackerParams};

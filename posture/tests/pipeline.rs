@@ -3,8 +3,8 @@
 use posture::fitness::{
     cost, cost_partial, Evidence, FitnessParams, NodeWeighting, PartialBase, Scratch,
 };
-use posture::synth::{Bvh, RenderConfig, SyntheticScene};
 use posture::{BackgroundModel, Joint, Pipeline, PipelineParams, TrackStatus};
+use posture_synth::{Bvh, RenderConfig, SyntheticScene};
 
 /// The bundled CMU walk (always in the repository).
 fn bundled_clip() -> Bvh {
@@ -276,9 +276,9 @@ fn finds_a_t_pose_seen_from_either_side() {
         let cfg = RenderConfig {
             max_frames: Some(4),
             seed: 2,
-            camera: posture::synth::CameraPlacement {
+            camera: posture_synth::CameraPlacement {
                 yaw_deg: yaw,
-                ..posture::synth::CameraPlacement::default()
+                ..posture_synth::CameraPlacement::default()
             },
             ..RenderConfig::default()
         };
@@ -313,10 +313,10 @@ fn a_person_walking_away_is_turned_about() {
         max_frames: Some(80),
         seed: 4,
         wall: None,
-        camera: posture::synth::CameraPlacement {
+        camera: posture_synth::CameraPlacement {
             yaw_deg: 180.0,
             distance: 2.5,
-            ..posture::synth::CameraPlacement::default()
+            ..posture_synth::CameraPlacement::default()
         },
         ..RenderConfig::default()
     };
@@ -434,9 +434,9 @@ fn a_first_frame_without_a_t_pose_is_fitted_standing() {
     let side = SyntheticScene::new(
         &bundled_clip(),
         &RenderConfig {
-            camera: posture::CameraPlacement {
+            camera: posture_synth::CameraPlacement {
                 yaw_deg: 90.0,
-                ..posture::CameraPlacement::default()
+                ..posture_synth::CameraPlacement::default()
             },
             ..cfg
         },

@@ -1,6 +1,6 @@
 //! The evaluation set: which motions, bodies and cameras.
 
-use posture::{BodyShape, CameraPlacement};
+use posture_synth::{BodyShape, CameraPlacement};
 
 use crate::motion::{Profile, Tip};
 

@@ -30,7 +30,7 @@
 //!   the camera, over 0.6 to 1.0 s from rest to lying, then lying still; and
 //!   UR Fall fall-01 (real Kinect v1 data, when `--data` holds it).
 //!
-//! Each is rendered by [`posture::render_sequence`] (320x240 Kinect v1
+//! Each is rendered by [`posture_synth::render_sequence`] (320x240 Kinect v1
 //! noise, floor and wall, with a T-pose prefix for the tracker's initial
 //! step) into a temporary folder, with `labels.csv` for the synthetic
 //! motions, and run by [`posture::run::track_sequence`] with

@@ -15,7 +15,8 @@
 use std::error::Error;
 
 use glam::{DMat3, DQuat, DVec3, EulerRot};
-use posture::{Bvh, Joint};
+use posture::Joint;
+use posture_synth::Bvh;
 
 /// How the angle of a tip-over grows with the phase `s` in `[0, 1]`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -44,7 +45,7 @@ pub struct Tip {
     /// Its BVH frame.
     pub frame: usize,
     /// Direction of the fall, degrees from the subject's forward direction,
-    /// positive towards the subject's left (as [`posture::CameraPlacement`]'s yaw).
+    /// positive towards the subject's left (as [`posture_synth::CameraPlacement`]'s yaw).
     pub direction_deg: f64,
     /// Time from the start of the tip-over to lying flat, seconds.
     pub duration_s: f64,

@@ -3,7 +3,8 @@
 use std::error::Error;
 use std::path::Path;
 
-use posture::{render_sequence, Bvh, Joint, Label, RenderConfig, Sequence, SyntheticScene};
+use posture::{Joint, Label, Sequence};
+use posture_synth::{render_sequence, Bvh, RenderConfig, SyntheticScene};
 
 use crate::cases::{Case, Motion};
 use crate::motion::{self, tip_over, BvhText};

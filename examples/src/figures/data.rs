@@ -4,11 +4,11 @@
 use std::path::{Path, PathBuf};
 
 use posture::eval::Accuracy;
-use posture::synth::{Bvh, RenderConfig, SyntheticScene};
 use posture::{
     estimate_floor_seeded, BackgroundModel, DepthImage, FloorParams, ForegroundExtractor,
     ForegroundParams, Intrinsics, JointSet, Plane, RunningBackground, Skeleton,
 };
+use posture_synth::{Bvh, RenderConfig, SyntheticScene};
 
 /// The shared data folder: `$POSTURE_DATA_DIR`, else
 /// `<workspace>/../shared/data`.
@@ -32,7 +32,7 @@ pub fn out_dir() -> PathBuf {
 
 /// A motion clip: the CMU clip `name` (for example `"002_06"`) from
 /// `<data>/cmu-mocap/`, or `None` when it is not there.
-pub fn cmu_clip(name: &str) -> Result<Option<Bvh>, posture::Error> {
+pub fn cmu_clip(name: &str) -> Result<Option<Bvh>, posture_synth::Error> {
     let path = data_dir().join("cmu-mocap").join(format!("{name}.bvh"));
     if path.is_file() {
         Bvh::load(&path).map(Some)
@@ -42,7 +42,7 @@ pub fn cmu_clip(name: &str) -> Result<Option<Bvh>, posture::Error> {
 }
 
 /// The clip bundled with the examples (CMU subject 2, trial 1: a walk).
-pub fn bundled_clip() -> Result<Bvh, posture::Error> {
+pub fn bundled_clip() -> Result<Bvh, posture_synth::Error> {
     Bvh::parse(crate::demo::BUNDLED_CLIP)
 }
 
@@ -164,7 +164,7 @@ impl Clip {
         cfg: &RenderConfig,
         count: Option<usize>,
         source: &str,
-    ) -> Result<Self, posture::Error> {
+    ) -> Result<Self, posture_synth::Error> {
         let scene = SyntheticScene::new(bvh, cfg)?;
         let n = count.map_or(scene.frame_count(), |c| c.min(scene.frame_count()));
         let mut frames = Vec::with_capacity(n);

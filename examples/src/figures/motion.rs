@@ -2,8 +2,8 @@
 
 use std::fmt::Write as _;
 
-use posture::synth::Bvh;
-use posture::EXAMPLE_BVH;
+use posture_synth::Bvh;
+use posture_synth::EXAMPLE_BVH;
 
 /// Frames of standing before the fall.
 const STAND: usize = 15;
@@ -22,7 +22,7 @@ const LEG: f64 = 92.0;
 /// half-width of the hips and shoulders.
 const SIDE: f64 = 15.0;
 
-/// A sideways fall on the skeleton of [`posture::EXAMPLE_BVH`] (21 joints,
+/// A sideways fall on the skeleton of [`posture_synth::EXAMPLE_BVH`] (21 joints,
 /// CMU names, centimetres, 30 fps): 15 frames standing with the arms down,
 /// a 0.8 s fall to the person's right, pivoting about the ankles with
 /// the angle growing as `t^2` (a toppling body accelerates), the right arm
@@ -30,7 +30,7 @@ const SIDE: f64 = 15.0;
 /// and the number of frames before the fall starts.
 ///
 /// Rendering it needs `frame_step: 1` (the clip is already 30 fps).
-pub fn sideways_fall_bvh() -> Result<(Bvh, usize), posture::Error> {
+pub fn sideways_fall_bvh() -> Result<(Bvh, usize), posture_synth::Error> {
     let hierarchy = EXAMPLE_BVH
         .split("MOTION")
         .next()

@@ -14,7 +14,7 @@ pub struct RenderConfig {
     /// Image height, pixels (16 to 4096).
     pub height: u32,
     /// Focal length, pixels (`fx = fy`; the principal point is the image
-    /// centre as in [`Intrinsics::centered`](crate::Intrinsics::centered)).
+    /// centre as in [`Intrinsics::centered`](posture::Intrinsics::centered)).
     pub focal: f64,
     /// Where the camera stands.
     pub camera: CameraPlacement,

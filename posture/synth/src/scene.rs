@@ -11,7 +11,8 @@ use super::mapping::{lm, Landmarks};
 use super::placement::CameraPose;
 use super::render::Rays;
 use super::tpose;
-use crate::{DepthImage, Error, Intrinsics, JointSet, Plane};
+use crate::Error;
+use posture::{DepthImage, Intrinsics, JointSet, Plane};
 
 /// One rendered frame: the depth image and the ground-truth joints.
 #[derive(Debug, Clone, PartialEq)]
@@ -35,9 +36,10 @@ pub struct RenderedFrame {
 /// through the lowest point the body's surface reaches in the motion.
 ///
 /// ```
-/// use posture::{Bvh, Joint, NoiseModel, RenderConfig, SyntheticScene};
-/// # fn main() -> Result<(), posture::Error> {
-/// let bvh = Bvh::parse(posture::EXAMPLE_BVH)?;
+/// use posture::Joint;
+/// use posture_synth::{Bvh, NoiseModel, RenderConfig, SyntheticScene};
+/// # fn main() -> Result<(), posture_synth::Error> {
+/// let bvh = Bvh::parse(posture_synth::EXAMPLE_BVH)?;
 /// let cfg = RenderConfig { width: 160, height: 120, focal: 142.9, noise: NoiseModel::none(),
 ///                          ..RenderConfig::default() };
 /// let scene = SyntheticScene::new(&bvh, &cfg)?;
@@ -277,7 +279,7 @@ impl SyntheticScene {
             .cfg
             .noise
             .apply(z, self.k.width as usize, self.k.depth_scale, &mut rng);
-        DepthImage::new(self.k.width, self.k.height, data)
+        DepthImage::new(self.k.width, self.k.height, data).map_err(Error::from)
     }
 
     /// Whether all 16 joints of output frame `i` project inside the image in

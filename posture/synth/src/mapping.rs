@@ -10,7 +10,7 @@
 use glam::{DVec3, Vec3};
 
 use super::bvh::{Bvh, WorldPose};
-use crate::{Joint, JointSet};
+use posture::{Joint, JointSet};
 
 /// Height of the centre of the head above the head bone's head (the skull
 /// base), metres, along the head's up axis. The head spans the chin, at

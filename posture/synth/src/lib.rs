@@ -28,6 +28,7 @@ mod body;
 mod bvh;
 mod bvh_parse;
 mod config;
+mod error;
 mod mapping;
 mod noise;
 mod placement;
@@ -40,12 +41,13 @@ use std::path::Path;
 pub use body::BodyShape;
 pub use bvh::Bvh;
 pub use config::{GroundTruth, RenderConfig, DETACHED_FIRST_FRAME_JUMP};
+pub use error::Error;
 pub use mapping::HEAD_CENTRE_ABOVE_HEAD_BONE;
 pub use noise::NoiseModel;
 pub use placement::CameraPlacement;
 pub use scene::{RenderedFrame, SyntheticScene};
 
-use crate::{Error, SequenceMeta, SequenceWriter};
+use posture::{SequenceMeta, SequenceWriter};
 
 /// A tiny humanoid BVH for examples and tests: 21 joints with the original
 /// CMU/MotionBuilder names (`Hips`, `LeftUpLeg`, `LeftArm`, ...),
@@ -140,7 +142,7 @@ fn render_into(
     for i in 0..scene.frame_count() {
         let frame = scene.render(i)?;
         let n = writer.write_frame(&frame.depth)?;
-        if let Some(hip) = frame.joints.get(crate::Joint::CenterHip) {
+        if let Some(hip) = frame.joints.get(posture::Joint::CenterHip) {
             range = (range.0.min(hip.z), range.1.max(hip.z));
         }
         in_view += usize::from(scene.joints_in_view(i)?);

@@ -12,7 +12,7 @@
 use glam::Vec3;
 
 use super::body::CapsuleF;
-use crate::{Intrinsics, Plane};
+use posture::{Intrinsics, Plane};
 
 /// Nearest depth that is rendered, metres.
 pub(crate) const NEAR: f32 = 0.05;

@@ -4,16 +4,17 @@
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
-use posture::{
-    render_sequence, rerender_sequence, BodyShape, Bvh, CameraPlacement, Error, GroundTruth, Joint,
-    JointSet, NoiseModel, RenderConfig, Sequence, SyntheticScene, EXAMPLE_BVH,
+use posture::{Joint, JointSet, Sequence};
+use posture_synth::{
+    render_sequence, rerender_sequence, BodyShape, Bvh, CameraPlacement, Error, GroundTruth,
+    NoiseModel, RenderConfig, SyntheticScene, EXAMPLE_BVH,
 };
 
 /// The CMU clips folder, or `None` (with a notice) when the data is absent.
 fn cmu_dir() -> Option<PathBuf> {
     let base = std::env::var_os("POSTURE_DATA_DIR")
         .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data"));
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data"));
     let dir = base.join("cmu-mocap");
     if dir.is_dir() {
         Some(dir)

@@ -3,7 +3,8 @@
 use glam::{DMat3, DVec3, Vec3};
 
 use super::body::check_range;
-use crate::{Error, Plane};
+use crate::Error;
+use posture::Plane;
 
 /// The camera's place relative to the subject's start position: the pelvis
 /// of the first rendered frame, on the floor, and the direction the subject
@@ -98,7 +99,7 @@ impl CameraPose {
     /// The plane through world point `p` with world normal `n`, camera frame.
     pub(crate) fn plane(&self, p: DVec3, n: DVec3) -> Result<Plane, Error> {
         let v = |d: DVec3| Vec3::new(d.x as f32, d.y as f32, d.z as f32);
-        Plane::from_point_normal(v(self.point(p)), v(self.direction(n)))
+        Plane::from_point_normal(v(self.point(p)), v(self.direction(n))).map_err(Error::from)
     }
 }
 

@@ -20,7 +20,8 @@ use glam::{DMat3, DVec3};
 
 use super::bvh_parse::{parse, ParsedBvh};
 use super::mapping::{BoneMap, Landmarks};
-use crate::{Error, JointSet};
+use crate::Error;
+use posture::JointSet;
 
 /// One channel of a BVH joint.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -1,0 +1,58 @@
+//! The crate's error type.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong in the synthetic depth camera. Each variant
+/// says what was wrong and, for files, which file (and line) it was.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A BVH file could not be read.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The underlying I/O error.
+        source: std::io::Error,
+    },
+    /// A BVH motion file that cannot be parsed.
+    #[error("{path}:{line}: bad BVH: {reason}")]
+    Bvh {
+        /// The BVH file (or `<memory>`).
+        path: PathBuf,
+        /// 1-based line number.
+        line: usize,
+        /// What was wrong.
+        reason: String,
+    },
+    /// A BVH hierarchy that lacks a bone the 16-joint mapping needs.
+    #[error("{path}: BVH skeleton cannot be mapped to the 16 joints: {reason}")]
+    BvhBones {
+        /// The BVH file (or `<memory>`).
+        path: PathBuf,
+        /// Which bone is missing or unusable.
+        reason: String,
+    },
+    /// A render parameter outside its valid range.
+    #[error("invalid parameter {name}: {reason}")]
+    InvalidParameter {
+        /// The parameter's name.
+        name: &'static str,
+        /// What was wrong.
+        reason: String,
+    },
+    /// The `posture` library failed: writing the sequence folder, or a
+    /// depth image or intrinsics it rejected.
+    #[error(transparent)]
+    Posture(#[from] posture::Error),
+}
+
+impl Error {
+    /// An [`Error::Io`] for a path.
+    pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Error::Io {
+            path: path.into(),
+            source,
+        }
+    }
+}
