@@ -16,11 +16,13 @@
 
 mod cloud;
 mod fall;
+mod fall_types;
 mod floor;
 mod rules;
 mod track;
 
 pub use cloud::CloudSummary;
-pub use fall::{FallConfirmation, FallDetector, FallEvent, FallParams, FallSource, Observation};
+pub use fall::{FallDetector, Observation};
+pub use fall_types::{FallConfirmation, FallEvent, FallParams, FallSource};
 pub use floor::{estimate_floor, estimate_floor_seeded, FloorEstimate, FloorParams};
 pub use rules::{Classification, PostureFeatures, PostureRules};

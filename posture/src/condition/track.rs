@@ -3,8 +3,7 @@
 
 use std::collections::VecDeque;
 
-use super::fall::{FallConfirmation, FallEvent, FallSource, FrameCounts};
-use super::FallParams;
+use super::fall_types::{FallConfirmation, FallEvent, FallParams, FallSource, FrameCounts};
 
 /// One frame's measurement from one source.
 #[derive(Debug, Clone, Copy, PartialEq)]
