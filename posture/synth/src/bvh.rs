@@ -7,79 +7,19 @@
 //! motion (`MOTION`: `Frames:`, `Frame Time:` and one line of channel values a
 //! frame, in hierarchy order).
 //!
-//! Forward kinematics follows the format's convention: a joint's local
-//! transform is the translation `OFFSET` (plus any position channels) followed
-//! by the rotation channels applied in the order they are listed, so for
-//! `Zrotation Yrotation Xrotation` the local rotation is `Rz * Ry * Rx`
-//! (angles in degrees), and a joint's world transform is its parent's world
-//! transform times its local one.
+//! The parts, one way: `bvh_data.rs` holds the hierarchy, the channel values
+//! and forward kinematics (the rotation channels applied in the order they
+//! are listed: `Zrotation Yrotation Xrotation` is `Rz * Ry * Rx`, degrees);
+//! `bvh_parse.rs` reads the text into it; `mapping.rs` finds the bones of the
+//! 16 joints in it; [`Bvh`] here holds the three together.
 
 use std::path::{Path, PathBuf};
 
-use glam::{DMat3, DVec3};
-
-use super::bvh_parse::{parse, ParsedBvh};
+use super::bvh_data::Motion;
+use super::bvh_parse::parse;
 use super::mapping::{BoneMap, Landmarks};
 use crate::Error;
 use posture::JointSet;
-
-/// One channel of a BVH joint.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Channel {
-    /// Translation along x.
-    XPosition,
-    /// Translation along y.
-    YPosition,
-    /// Translation along z.
-    ZPosition,
-    /// Rotation about x, degrees.
-    XRotation,
-    /// Rotation about y, degrees.
-    YRotation,
-    /// Rotation about z, degrees.
-    ZRotation,
-}
-
-impl Channel {
-    /// The channel named `token` (ASCII case-insensitive).
-    pub(super) fn parse(token: &str) -> Option<Channel> {
-        match token.to_ascii_lowercase().as_str() {
-            "xposition" => Some(Channel::XPosition),
-            "yposition" => Some(Channel::YPosition),
-            "zposition" => Some(Channel::ZPosition),
-            "xrotation" => Some(Channel::XRotation),
-            "yrotation" => Some(Channel::YRotation),
-            "zrotation" => Some(Channel::ZRotation),
-            _ => None,
-        }
-    }
-}
-
-/// One joint of the hierarchy.
-#[derive(Debug, Clone)]
-pub(crate) struct BvhJoint {
-    /// The joint's name.
-    pub(crate) name: String,
-    /// Index of the parent joint (`None` for a root).
-    pub(crate) parent: Option<usize>,
-    /// Offset from the parent joint, file units.
-    pub(crate) offset: DVec3,
-    /// The joint's channels, in file order.
-    pub(crate) channels: Vec<Channel>,
-    /// Index of the joint's first channel in a frame's values.
-    pub(crate) first_channel: usize,
-    /// Offset of the `End Site` leaf, when the joint has one.
-    pub(crate) end_site: Option<DVec3>,
-}
-
-/// The world pose of every joint of a BVH hierarchy in one frame (file units).
-#[derive(Debug, Clone)]
-pub(crate) struct WorldPose {
-    /// World position of each joint's origin (the bone's head).
-    pub(crate) positions: Vec<DVec3>,
-    /// World orientation of each joint's frame.
-    pub(crate) rotations: Vec<DMat3>,
-}
 
 /// A parsed BVH motion: hierarchy, frame time and channel values.
 ///
@@ -118,11 +58,7 @@ pub(crate) struct WorldPose {
 #[derive(Debug, Clone)]
 pub struct Bvh {
     path: PathBuf,
-    joints: Vec<BvhJoint>,
-    channel_count: usize,
-    frame_count: usize,
-    frame_time: f64,
-    values: Vec<f64>,
+    motion: Motion,
     metres_per_unit: f64,
     bones: Result<BoneMap, String>,
 }
@@ -140,54 +76,43 @@ impl Bvh {
     }
 
     fn parse_named(text: &str, path: &Path) -> Result<Bvh, Error> {
-        let ParsedBvh {
-            joints,
-            channel_count,
-            frame_count,
-            frame_time,
-            values,
-        } = parse(text, path)?;
-        let mut bvh = Bvh {
+        let motion = parse(text, path)?;
+        let bones = BoneMap::resolve(&motion);
+        Ok(Bvh {
             path: path.to_path_buf(),
-            joints,
-            channel_count,
-            frame_count,
-            frame_time,
-            values,
+            motion,
             metres_per_unit: 0.01,
-            bones: Err(String::new()),
-        };
-        bvh.bones = BoneMap::resolve(&bvh);
-        Ok(bvh)
+            bones,
+        })
     }
 
     /// The number of frames of motion.
     #[must_use]
     pub fn frame_count(&self) -> usize {
-        self.frame_count
+        self.motion.frame_count
     }
 
     /// Seconds per frame (`Frame Time:`).
     #[must_use]
     pub fn frame_time(&self) -> f64 {
-        self.frame_time
+        self.motion.frame_time
     }
 
     /// The number of joints in the hierarchy (`ROOT` and `JOINT` blocks).
     #[must_use]
     pub fn joint_count(&self) -> usize {
-        self.joints.len()
+        self.motion.joints.len()
     }
 
     /// The number of channel values a frame.
     #[must_use]
     pub fn channel_count(&self) -> usize {
-        self.channel_count
+        self.motion.channel_count
     }
 
     /// The joints' names, in hierarchy order.
     pub fn joint_names(&self) -> impl Iterator<Item = &str> {
-        self.joints.iter().map(|j| j.name.as_str())
+        self.motion.joints.iter().map(|j| j.name.as_str())
     }
 
     /// Metres per file unit (0.01 by default: the CMU clips are in centimetres).
@@ -228,94 +153,22 @@ impl Bvh {
             path: self.path.clone(),
             reason: reason.clone(),
         })?;
-        let pose = self.world_pose(frame)?;
-        Ok(bones.landmarks(self, &pose))
-    }
-
-    pub(crate) fn joints(&self) -> &[BvhJoint] {
-        &self.joints
+        let pose = self.motion.world_pose(frame)?;
+        Ok(bones.landmarks(&self.motion, self.metres_per_unit, &pose))
     }
 
     /// World positions and orientations of every joint, file units.
-    pub(crate) fn world_pose(&self, frame: usize) -> Result<WorldPose, Error> {
-        if frame >= self.frame_count {
-            return Err(Error::InvalidParameter {
-                name: "frame",
-                reason: format!(
-                    "frame {frame} is past the last of {} frames",
-                    self.frame_count
-                ),
-            });
-        }
-        let values = &self.values[frame * self.channel_count..(frame + 1) * self.channel_count];
-        let n = self.joints.len();
-        let mut positions = Vec::with_capacity(n);
-        let mut rotations = Vec::with_capacity(n);
-        for joint in &self.joints {
-            let mut translation = joint.offset;
-            let mut rotation = DMat3::IDENTITY;
-            for (k, channel) in joint.channels.iter().enumerate() {
-                let v = values[joint.first_channel + k];
-                match channel {
-                    Channel::XPosition => translation.x += v,
-                    Channel::YPosition => translation.y += v,
-                    Channel::ZPosition => translation.z += v,
-                    Channel::XRotation => rotation *= DMat3::from_rotation_x(v.to_radians()),
-                    Channel::YRotation => rotation *= DMat3::from_rotation_y(v.to_radians()),
-                    Channel::ZRotation => rotation *= DMat3::from_rotation_z(v.to_radians()),
-                }
-            }
-            let (p, r) = match joint.parent {
-                Some(parent) => {
-                    let pr = rotations[parent];
-                    (positions[parent] + pr * translation, pr * rotation)
-                }
-                None => (translation, rotation),
-            };
-            positions.push(p);
-            rotations.push(r);
-        }
-        Ok(WorldPose {
-            positions,
-            rotations,
-        })
-    }
-
-    /// Index of the joint called `name` (ASCII case-insensitive; a
-    /// `namespace:` prefix in the file is ignored).
-    pub(crate) fn find(&self, name: &str) -> Option<usize> {
-        self.joints.iter().position(|j| {
-            let bare = j.name.rsplit(':').next().unwrap_or(&j.name);
-            bare.eq_ignore_ascii_case(name)
-        })
+    #[cfg(test)]
+    fn world_pose(&self, frame: usize) -> Result<super::bvh_data::WorldPose, Error> {
+        self.motion.world_pose(frame)
     }
 }
 
 #[cfg(test)]
-pub(crate) mod tests {
+mod tests {
+    use super::super::bvh_data::fixtures::TWO_BONES;
     use super::*;
-
-    pub(crate) const TWO_BONES: &str = "HIERARCHY
-ROOT Hips
-{
-  OFFSET 0 0 0
-  CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation
-  JOINT Chest
-  {
-    OFFSET 0 10 0
-    CHANNELS 3 Zrotation Yrotation Xrotation
-    End Site
-    {
-      OFFSET 0 5 0
-    }
-  }
-}
-MOTION
-Frames: 2
-Frame Time: 0.5
-1 2 3 0 0 0 0 0 0
-0 0 0 90 0 0 0 0 90
-";
+    use glam::{DMat3, DVec3};
 
     #[test]
     fn parses_a_small_hierarchy_and_runs_fk() {

@@ -8,20 +8,11 @@ use std::path::Path;
 
 use glam::DVec3;
 
-use super::bvh::{BvhJoint, Channel};
+use super::bvh_data::{BvhJoint, Channel, Motion};
 use crate::Error;
 
-/// The parts of a BVH file.
-pub(super) struct ParsedBvh {
-    pub(super) joints: Vec<BvhJoint>,
-    pub(super) channel_count: usize,
-    pub(super) frame_count: usize,
-    pub(super) frame_time: f64,
-    pub(super) values: Vec<f64>,
-}
-
 /// Parses BVH text read from `path` (used in errors only).
-pub(super) fn parse(text: &str, path: &Path) -> Result<ParsedBvh, Error> {
+pub(super) fn parse(text: &str, path: &Path) -> Result<Motion, Error> {
     let mut parser = Parser {
         path,
         lines: text.lines().enumerate(),
@@ -31,7 +22,7 @@ pub(super) fn parse(text: &str, path: &Path) -> Result<ParsedBvh, Error> {
     };
     let (joints, channel_count) = parser.hierarchy()?;
     let (frame_count, frame_time, values) = parser.motion(channel_count)?;
-    Ok(ParsedBvh {
+    Ok(Motion {
         joints,
         channel_count,
         frame_count,
@@ -305,9 +296,16 @@ fn strip_prefix_ci<'t>(text: &'t str, key: &str) -> Option<&'t str> {
 
 #[cfg(test)]
 mod tests {
-    use super::super::bvh::tests::TWO_BONES;
-    use super::super::bvh::Bvh;
+    use std::path::Path;
+
+    use super::super::bvh_data::fixtures::TWO_BONES;
+    use super::super::bvh_data::Motion;
     use crate::Error;
+
+    /// The parser alone, as `Bvh::parse` calls it.
+    fn parse(text: &str) -> Result<Motion, Error> {
+        super::parse(text, Path::new("<memory>"))
+    }
 
     fn line_of(e: &Error) -> usize {
         match e {
@@ -324,45 +322,45 @@ mod tests {
             .take(19)
             .map(|l| format!("{l}\n"))
             .collect();
-        let e = Bvh::parse(&truncated).unwrap_err();
+        let e = parse(&truncated).unwrap_err();
         assert_eq!(line_of(&e), 20, "{e}");
         assert!(e.to_string().contains("1 of the 2 frames"), "{e}");
         // bad channel count: 3 declared, 2 names
-        let e = Bvh::parse(&TWO_BONES.replace(
+        let e = parse(&TWO_BONES.replace(
             "CHANNELS 3 Zrotation Yrotation Xrotation",
             "CHANNELS 3 Zrotation Yrotation",
         ))
         .unwrap_err();
         assert_eq!(line_of(&e), 10, "{e}");
         // non-numeric offset and value
-        let e = Bvh::parse(&TWO_BONES.replace("OFFSET 0 10 0", "OFFSET 0 ten 0")).unwrap_err();
+        let e = parse(&TWO_BONES.replace("OFFSET 0 10 0", "OFFSET 0 ten 0")).unwrap_err();
         assert_eq!(line_of(&e), 8, "{e}");
-        let e = Bvh::parse(&TWO_BONES.replace("1 2 3 0 0 0", "1 2 x 0 0 0")).unwrap_err();
+        let e = parse(&TWO_BONES.replace("1 2 3 0 0 0", "1 2 x 0 0 0")).unwrap_err();
         assert_eq!(line_of(&e), 19, "{e}");
         // NaN is not a number here
-        let e = Bvh::parse(&TWO_BONES.replace("1 2 3 0 0 0", "1 2 NaN 0 0 0")).unwrap_err();
+        let e = parse(&TWO_BONES.replace("1 2 3 0 0 0", "1 2 NaN 0 0 0")).unwrap_err();
         assert_eq!(line_of(&e), 19, "{e}");
         // too few values on a frame line
-        let e = Bvh::parse(&TWO_BONES.replace("1 2 3 0 0 0 0 0 0", "1 2 3 0 0 0 0 0")).unwrap_err();
+        let e = parse(&TWO_BONES.replace("1 2 3 0 0 0 0 0 0", "1 2 3 0 0 0 0 0")).unwrap_err();
         assert_eq!(line_of(&e), 19, "{e}");
         // too many frame lines
-        let e = Bvh::parse(&format!("{TWO_BONES}0 0 0 0 0 0 0 0 0\n")).unwrap_err();
+        let e = parse(&format!("{TWO_BONES}0 0 0 0 0 0 0 0 0\n")).unwrap_err();
         assert_eq!(line_of(&e), 21, "{e}");
         // missing brace: the file ends inside the hierarchy
-        let e = Bvh::parse("HIERARCHY\nROOT A\n{\nOFFSET 0 0 0\nCHANNELS 0\n").unwrap_err();
+        let e = parse("HIERARCHY\nROOT A\n{\nOFFSET 0 0 0\nCHANNELS 0\n").unwrap_err();
         assert_eq!(line_of(&e), 6, "{e}");
         // bad frame time, bad keyword, empty text
         assert_eq!(
-            line_of(&Bvh::parse(&TWO_BONES.replace("0.5", "-1")).unwrap_err()),
+            line_of(&parse(&TWO_BONES.replace("0.5", "-1")).unwrap_err()),
             18
         );
         assert_eq!(
-            line_of(&Bvh::parse(&TWO_BONES.replace("JOINT", "JOIN")).unwrap_err()),
+            line_of(&parse(&TWO_BONES.replace("JOINT", "JOIN")).unwrap_err()),
             6
         );
-        assert_eq!(line_of(&Bvh::parse("").unwrap_err()), 1);
+        assert_eq!(line_of(&parse("").unwrap_err()), 1);
         assert_eq!(
-            line_of(&Bvh::parse(&TWO_BONES.replace("CHANNELS 3", "CHANNELS 9")).unwrap_err()),
+            line_of(&parse(&TWO_BONES.replace("CHANNELS 3", "CHANNELS 9")).unwrap_err()),
             9
         );
     }

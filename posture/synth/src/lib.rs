@@ -26,6 +26,7 @@
 
 mod body;
 mod bvh;
+mod bvh_data;
 mod bvh_parse;
 mod config;
 mod error;

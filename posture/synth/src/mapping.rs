@@ -5,11 +5,11 @@
 //! names of the project's CMU re-exports (`CC_Base_*`) and the names of the
 //! original CMU/MotionBuilder BVH files (`LeftArm`, `LeftUpLeg`, ...).
 //!
-//! The table is in [`Bvh`]'s docs.
+//! The table is in [`Bvh`](crate::Bvh)'s docs.
 
 use glam::{DVec3, Vec3};
 
-use super::bvh::{Bvh, WorldPose};
+use super::bvh_data::{Motion, WorldPose};
 use posture::{Joint, JointSet};
 
 /// Height of the centre of the head above the head bone's head (the skull
@@ -176,7 +176,7 @@ pub(crate) struct Landmarks {
 
 impl BoneMap {
     /// Finds the bones by name; the error says which one is missing.
-    pub(crate) fn resolve(bvh: &Bvh) -> Result<BoneMap, String> {
+    pub(crate) fn resolve(bvh: &Motion) -> Result<BoneMap, String> {
         let find = |list: &[&str]| list.iter().find_map(|n| bvh.find(n));
         let need =
             |list: &[&str]| find(list).ok_or_else(|| format!("no bone named any of {list:?}"));
@@ -202,7 +202,7 @@ impl BoneMap {
             head_forward_local: DVec3::Z,
             sides: [side(0)?, side(1)?],
         };
-        if bvh.frame_count() == 0 {
+        if bvh.frame_count == 0 {
             return Err("the motion has no frames".into());
         }
         // the head's axes from frame 0 (the T-pose): up is world +Y, forward
@@ -220,10 +220,10 @@ impl BoneMap {
     }
 
     /// The landmarks of one posed frame, metres.
-    pub(crate) fn landmarks(&self, bvh: &Bvh, pose: &WorldPose) -> Landmarks {
-        let k = bvh.metres_per_unit();
+    /// `k` is the motion's metres per file unit.
+    pub(crate) fn landmarks(&self, bvh: &Motion, k: f64, pose: &WorldPose) -> Landmarks {
         let p = |i: usize| pose.positions[i] * k;
-        let joints = bvh.joints();
+        let joints = &bvh.joints;
         // a bone's tip: the named child, else the End Site, else the first
         // child, else the bone extended by `fraction` of its parent bone
         let tip = |bone: usize, named: Option<usize>, parent: usize, fraction: f64| -> DVec3 {
