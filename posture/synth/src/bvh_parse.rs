@@ -2,14 +2,28 @@
 //!
 //! The hierarchy is read token by token (braces and keywords may share a
 //! line), the motion line by line (one frame a line). Every error names the
-//! 1-based line where the parser found it.
+//! 1-based line where the parser found it. The parser does not recurse (the
+//! open blocks are a stack of its own), and the nesting depth, the joint
+//! count and the declared frame count are bounded ([`MAX_BVH_DEPTH`],
+//! [`MAX_BVH_JOINTS`], [`MAX_BVH_FRAMES`]), each with its own error.
 
 use std::path::Path;
 
 use glam::DVec3;
 
 use super::bvh_data::{BvhJoint, Channel, Motion};
-use crate::Error;
+use crate::{BvhLimit, Error};
+
+/// The deepest nesting of `ROOT`/`JOINT` blocks the parser accepts (the root
+/// is depth 1). Human rigs with fingers and toes nest about 15 deep.
+pub const MAX_BVH_DEPTH: usize = 256;
+
+/// The most joints (`ROOT` and `JOINT` blocks) a BVH file may hold; the CMU
+/// rigs have 31, Character Creator rigs with fingers about 100.
+pub const MAX_BVH_JOINTS: usize = 1024;
+
+/// The most frames a BVH file may declare (`Frames:`): over 2 hours at 120 fps.
+pub const MAX_BVH_FRAMES: usize = 1_000_000;
 
 /// Parses BVH text read from `path` (used in errors only).
 pub(super) fn parse(text: &str, path: &Path) -> Result<Motion, Error> {
@@ -52,6 +66,15 @@ impl<'a> Parser<'a, '_> {
             path: self.path.to_path_buf(),
             line,
             reason: reason.into(),
+        }
+    }
+
+    fn limit(&self, line: usize, what: BvhLimit, limit: usize) -> Error {
+        Error::BvhLimit {
+            path: self.path.to_path_buf(),
+            line,
+            what,
+            limit,
         }
     }
 
@@ -112,7 +135,7 @@ impl<'a> Parser<'a, '_> {
         loop {
             let t = self.next()?;
             if t.text.eq_ignore_ascii_case("ROOT") {
-                self.joint(None, &mut joints, &mut channel_count)?;
+                self.joint_tree(&mut joints, &mut channel_count)?;
             } else if t.text.eq_ignore_ascii_case("MOTION") {
                 if joints.is_empty() {
                     return Err(self.error(t.line, "no ROOT joint before MOTION"));
@@ -131,16 +154,62 @@ impl<'a> Parser<'a, '_> {
         }
     }
 
-    /// One `ROOT`/`JOINT` block after its keyword: name, `{`, body, `}`.
-    fn joint(
+    /// One `ROOT` block after its keyword with every `JOINT` block nested in
+    /// it. The open blocks are an explicit stack, not recursion, so the
+    /// thread's stack does not bound the nesting; [`MAX_BVH_DEPTH`] does.
+    fn joint_tree(
+        &mut self,
+        joints: &mut Vec<BvhJoint>,
+        channel_count: &mut usize,
+    ) -> Result<(), Error> {
+        // (index of the joint, its name) for each block not yet closed
+        let mut open = vec![self.joint_header(None, joints, channel_count)?];
+        while let Some(&(index, name)) = open.last() {
+            let t = self.next()?;
+            if t.text == "}" {
+                open.pop();
+            } else if t.text.eq_ignore_ascii_case("JOINT") {
+                if open.len() >= MAX_BVH_DEPTH {
+                    return Err(self.limit(t.line, BvhLimit::Depth, MAX_BVH_DEPTH));
+                }
+                let child = self.joint_header(Some(index), joints, channel_count)?;
+                open.push(child);
+            } else if t.text.eq_ignore_ascii_case("End") {
+                self.expect("Site")?;
+                self.expect("{")?;
+                self.expect("OFFSET")?;
+                let end = self.vec3()?;
+                self.expect("}")?;
+                if joints[index].end_site.replace(end).is_some() {
+                    return Err(self.error(t.line, "second End Site in one joint"));
+                }
+            } else {
+                return Err(self.error(
+                    t.line,
+                    format!(
+                        "expected JOINT, End Site or }} in joint {name:?}, found {:?}",
+                        t.text
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The start of a `ROOT`/`JOINT` block after its keyword: name, `{`,
+    /// `OFFSET` and `CHANNELS`. Pushes the joint; returns its index and name.
+    fn joint_header(
         &mut self,
         parent: Option<usize>,
         joints: &mut Vec<BvhJoint>,
         channel_count: &mut usize,
-    ) -> Result<(), Error> {
+    ) -> Result<(usize, &'a str), Error> {
         let name = self.next()?;
         if name.text == "{" {
             return Err(self.error(name.line, "joint without a name"));
+        }
+        if joints.len() >= MAX_BVH_JOINTS {
+            return Err(self.limit(name.line, BvhLimit::Joints, MAX_BVH_JOINTS));
         }
         self.expect("{")?;
         self.expect("OFFSET")?;
@@ -184,31 +253,7 @@ impl<'a> Parser<'a, '_> {
             end_site: None,
         });
         *channel_count += count;
-        loop {
-            let t = self.next()?;
-            if t.text == "}" {
-                return Ok(());
-            } else if t.text.eq_ignore_ascii_case("JOINT") {
-                self.joint(Some(index), joints, channel_count)?;
-            } else if t.text.eq_ignore_ascii_case("End") {
-                self.expect("Site")?;
-                self.expect("{")?;
-                self.expect("OFFSET")?;
-                let end = self.vec3()?;
-                self.expect("}")?;
-                if joints[index].end_site.replace(end).is_some() {
-                    return Err(self.error(t.line, "second End Site in one joint"));
-                }
-            } else {
-                return Err(self.error(
-                    t.line,
-                    format!(
-                        "expected JOINT, End Site or }} in joint {:?}, found {:?}",
-                        name.text, t.text
-                    ),
-                ));
-            }
-        }
+        Ok((index, name.text))
     }
 
     /// `Frames:`, `Frame Time:` and the frame lines.
@@ -232,11 +277,15 @@ impl<'a> Parser<'a, '_> {
         let frame_count: usize = text
             .parse()
             .map_err(|_| self.error(line, format!("bad frame count {text:?}")))?;
+        if frame_count > MAX_BVH_FRAMES {
+            return Err(self.limit(line, BvhLimit::Frames, MAX_BVH_FRAMES));
+        }
         let (line, text) = header(self, "Frame Time:")?;
         let frame_time = parse_number(text).filter(|t| *t > 0.0).ok_or_else(|| {
             self.error(line, format!("bad frame time {text:?} (must be positive)"))
         })?;
-        let mut values = Vec::with_capacity(frame_count.saturating_mul(channel_count).min(1 << 26));
+        // reserved up to 8 MB: the declared count is not yet backed by lines
+        let mut values = Vec::with_capacity(frame_count.saturating_mul(channel_count).min(1 << 20));
         let mut frames = 0;
         while frames < frame_count {
             let Some((line, text)) = self.next_line() else {
@@ -300,7 +349,8 @@ mod tests {
 
     use super::super::bvh_data::fixtures::TWO_BONES;
     use super::super::bvh_data::Motion;
-    use crate::Error;
+    use super::{MAX_BVH_DEPTH, MAX_BVH_FRAMES, MAX_BVH_JOINTS};
+    use crate::{BvhLimit, Error};
 
     /// The parser alone, as `Bvh::parse` calls it.
     fn parse(text: &str) -> Result<Motion, Error> {
@@ -363,5 +413,76 @@ mod tests {
             line_of(&parse(&TWO_BONES.replace("CHANNELS 3", "CHANNELS 9")).unwrap_err()),
             9
         );
+    }
+
+    /// A chain of `depth` joints, each nested in the one before, and
+    /// `siblings` more joints side by side under the root; one channel, one
+    /// frame.
+    fn nested(depth: usize, siblings: usize) -> String {
+        let mut text = String::from("HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nCHANNELS 1 Xposition\n");
+        for _ in 0..siblings {
+            text.push_str("JOINT s\n{\nOFFSET 0 1 0\nCHANNELS 0\n}\n");
+        }
+        for _ in 1..depth {
+            text.push_str("JOINT j\n{\nOFFSET 0 1 0\nCHANNELS 0\n");
+        }
+        text.push_str(&"}\n".repeat(depth));
+        text.push_str("MOTION\nFrames: 1\nFrame Time: 0.1\n0\n");
+        text
+    }
+
+    fn limit_of(e: &Error) -> (BvhLimit, usize) {
+        match e {
+            Error::BvhLimit { what, line, .. } => (*what, *line),
+            other => panic!("not a BVH limit: {other}"),
+        }
+    }
+
+    #[test]
+    fn deep_nesting_is_a_typed_error_not_a_stack_overflow() {
+        // 20,000 deep overflowed the recursive parser's stack (an abort)
+        let e = parse(&nested(20_000, 0)).unwrap_err();
+        // the first JOINT past the limit: the root takes 5 lines, each open
+        // joint 4
+        let line = 5 + 4 * (MAX_BVH_DEPTH - 1) + 1;
+        assert_eq!(limit_of(&e), (BvhLimit::Depth, line), "{e}");
+        assert!(e.to_string().contains("nesting depth"), "{e}");
+        // the limit itself parses, with the parents in order
+        let m = parse(&nested(MAX_BVH_DEPTH, 0)).unwrap();
+        assert_eq!(m.joints.len(), MAX_BVH_DEPTH);
+        assert!(m
+            .joints
+            .iter()
+            .enumerate()
+            .skip(1)
+            .all(|(i, j)| j.parent == Some(i - 1)));
+        assert_eq!(
+            parse(&nested(MAX_BVH_DEPTH + 1, 0))
+                .map_err(|e| limit_of(&e).0)
+                .unwrap_err(),
+            BvhLimit::Depth
+        );
+    }
+
+    #[test]
+    fn joint_and_frame_counts_are_bounded() {
+        let m = parse(&nested(1, MAX_BVH_JOINTS - 1)).unwrap();
+        assert_eq!(m.joints.len(), MAX_BVH_JOINTS);
+        assert!(m.joints[1..].iter().all(|j| j.parent == Some(0)));
+        let e = parse(&nested(1, MAX_BVH_JOINTS)).unwrap_err();
+        // the name of the joint one past the limit: the root's 5 lines,
+        // then 5 a sibling
+        assert_eq!(
+            limit_of(&e),
+            (BvhLimit::Joints, 5 + 5 * (MAX_BVH_JOINTS - 1) + 1),
+            "{e}"
+        );
+        // a declared frame count past the limit fails at its line, before
+        // the frames are read
+        let text = TWO_BONES.replace("Frames: 2", &format!("Frames: {}", MAX_BVH_FRAMES + 1));
+        let e = parse(&text).unwrap_err();
+        assert_eq!(limit_of(&e), (BvhLimit::Frames, 17), "{e}");
+        let text = TWO_BONES.replace("Frames: 2", "Frames: 18446744073709551615");
+        assert_eq!(limit_of(&parse(&text).unwrap_err()).0, BvhLimit::Frames);
     }
 }

@@ -33,6 +33,18 @@ pub enum Error {
         /// Which bone is missing or unusable.
         reason: String,
     },
+    /// A BVH file past one of the parser's limits.
+    #[error("{path}:{line}: bad BVH: {what} over the limit of {limit}")]
+    BvhLimit {
+        /// The BVH file (or `<memory>`).
+        path: PathBuf,
+        /// 1-based line number.
+        line: usize,
+        /// Which limit.
+        what: BvhLimit,
+        /// The limit.
+        limit: usize,
+    },
     /// A render parameter outside its valid range.
     #[error("invalid parameter {name}: {reason}")]
     InvalidParameter {
@@ -54,5 +66,26 @@ impl Error {
             path: path.into(),
             source,
         }
+    }
+}
+
+/// The bounded quantities of a BVH file ([`Error::BvhLimit`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BvhLimit {
+    /// The nesting depth of `JOINT` blocks ([`MAX_BVH_DEPTH`](crate::MAX_BVH_DEPTH)).
+    Depth,
+    /// The number of joints ([`MAX_BVH_JOINTS`](crate::MAX_BVH_JOINTS)).
+    Joints,
+    /// The declared frame count ([`MAX_BVH_FRAMES`](crate::MAX_BVH_FRAMES)).
+    Frames,
+}
+
+impl std::fmt::Display for BvhLimit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            BvhLimit::Depth => "joint nesting depth",
+            BvhLimit::Joints => "joint count",
+            BvhLimit::Frames => "frame count",
+        })
     }
 }

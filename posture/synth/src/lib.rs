@@ -41,8 +41,9 @@ use std::path::Path;
 
 pub use body::BodyShape;
 pub use bvh::Bvh;
+pub use bvh_parse::{MAX_BVH_DEPTH, MAX_BVH_FRAMES, MAX_BVH_JOINTS};
 pub use config::{GroundTruth, RenderConfig, DETACHED_FIRST_FRAME_JUMP};
-pub use error::Error;
+pub use error::{BvhLimit, Error};
 pub use mapping::HEAD_CENTRE_ABOVE_HEAD_BONE;
 pub use noise::NoiseModel;
 pub use placement::CameraPlacement;
