@@ -162,6 +162,9 @@ pub enum Error {
     /// The swarm optimiser was given bad parameters or input.
     #[error(transparent)]
     Pso(#[from] pso::PsoError),
+    /// A fitness constant out of its range.
+    #[error(transparent)]
+    Fitness(#[from] crate::fitness::FitnessParamsError),
 }
 
 impl Error {
