@@ -50,11 +50,13 @@
 //! [`Silhouette`] (`silhouette`, with the distance transform of `distance`)
 //! and the GNG nodes make the [`Evidence`] (`evidence`); `segments` turns a
 //! pose's links into cylinders for the data term; each term lives in a
-//! file of its own under `terms`; `model` composes them into one cost,
-//! whole or partial, with early abandoning; `support` scores the links one
+//! file of its own under `terms`; `model` is the term interface and the
+//! one composition (cheapest first, early abandoning), which `compose`
+//! applies to the fitness's own terms, whole or partial; `support` scores the links one
 //! by one for confidence; `reference` is the plain fitness the fast path is
 //! tested against. Every vector instruction is in `simd`.
 
+mod compose;
 mod distance;
 mod evidence;
 mod model;
@@ -67,9 +69,10 @@ mod terms;
 #[cfg(test)]
 mod test_support;
 
+pub use compose::{cost, cost_partial, CostModel, PartialBase, Scratch};
+pub(crate) use compose::{cost_below, cost_partial_below};
 pub use evidence::Evidence;
-pub use model::{cost, cost_partial, PartialBase, Scratch};
-pub(crate) use model::{cost_below, cost_partial_below, Abandon};
+pub use model::{Abandon, Bound, Candidate, Stage, Term};
 pub use params::{
     FitnessForm, FitnessParams, FitnessParamsError, NodeWeighting, MAX_SAMPLES_PER_LINK,
 };

@@ -3,6 +3,8 @@
 
 use glam::Vec3;
 
+use super::super::model::{Bound, Candidate, Stage, Term};
+
 use super::super::simd::Simd;
 use super::super::FitnessParams;
 use crate::body::LinkKind;
@@ -113,6 +115,20 @@ impl CollisionLanes {
             let t = ((p - a).dot(ab) / ab.length_squared().max(1e-12)).clamp(0.0, 1.0);
             p.distance(a + ab * t)
         })
+    }
+}
+
+/// [`collision_term`] as a [`Term`].
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct CollisionTerm;
+
+impl Term for CollisionTerm {
+    fn stage(&self) -> Stage {
+        Stage::Joints
+    }
+
+    fn value(&mut self, at: &Candidate<'_>, _: &Bound<'_>) -> f32 {
+        collision_term(at.params, at.points, at.body_height)
     }
 }
 

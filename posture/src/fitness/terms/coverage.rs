@@ -4,6 +4,7 @@
 
 use glam::Vec3;
 
+use super::super::model::{Bound, Candidate, Stage, Term};
 use super::super::silhouette::{SampleLanes, LANES};
 use super::super::simd::Simd;
 use super::super::{Evidence, FitnessParams};
@@ -74,4 +75,49 @@ pub(crate) fn coverage_sums_portable<'a>(
         sum += simd.penalty_sum(&ev.silhouette, &lanes, n, inv_scale);
     }
     (sum, count)
+}
+
+/// The coverage term (ERRATA 16) as a [`Term`]: `coverage_weight` times the
+/// mean penalty of the samples along `links` together with `fixed` (a sum
+/// and a count of samples already scored, see
+/// [`PartialBase`](crate::fitness::PartialBase)). It reports its running
+/// value to the bound after every batch of samples.
+pub(crate) struct CoverageTerm<I> {
+    /// The links whose samples are scored, in order.
+    pub(crate) links: I,
+    /// How many links `links` yields.
+    pub(crate) n_links: usize,
+    /// Sum and count of the samples of links that do not move.
+    pub(crate) fixed: (f32, usize),
+}
+
+impl<'a, I: Iterator<Item = &'a Link> + Clone> Term for CoverageTerm<I> {
+    fn stage(&self) -> Stage {
+        Stage::Samples
+    }
+
+    fn value(&mut self, at: &Candidate<'_>, bound: &Bound<'_>) -> f32 {
+        let params = at.params;
+        if params.coverage_weight == 0.0 {
+            return 0.0;
+        }
+        let count = self.fixed.1 + self.n_links * params.samples_per_link;
+        let value = |sum: f32| {
+            let coverage = if count == 0 {
+                0.0
+            } else {
+                (self.fixed.0 + sum) / count as f32
+            };
+            params.coverage_weight * coverage
+        };
+        // The fixed links' coverage alone may be enough.
+        if bound.reached(value(0.0)) {
+            return value(0.0);
+        }
+        let links = self.links.clone();
+        let (sum, _) = coverage_sums(params, links, at.body_height, at.points, at.evidence, |s| {
+            bound.reached(value(s))
+        });
+        value(sum)
+    }
 }

@@ -4,6 +4,7 @@
 
 use glam::Vec3;
 
+use super::super::model::{Bound, Candidate, Stage, Term};
 use super::super::{Evidence, FitnessParams};
 use super::node::exp_neg;
 
@@ -26,4 +27,18 @@ pub(crate) fn literal_term(params: &FitnessParams, points: &[Vec3], ev: &Evidenc
         sum += ev.block_weights[k as usize] * d;
     }
     sum / ev.weight_sum
+}
+
+/// [`literal_term`] as a [`Term`].
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct LiteralTerm;
+
+impl Term for LiteralTerm {
+    fn stage(&self) -> Stage {
+        Stage::Nodes
+    }
+
+    fn value(&mut self, at: &Candidate<'_>, _: &Bound<'_>) -> f32 {
+        literal_term(at.params, at.points, at.evidence)
+    }
 }

@@ -3,12 +3,16 @@
 //! (or axis) scored `1 - exp(-r^2 / 2 sigma^2)` inside, `tau` outside, the
 //! weighted scores summed and divided by the total weight.
 
+#[cfg(test)]
 use glam::Vec3;
 
 use super::super::evidence::BLOCK;
-use super::super::segments::{fill_segments, nearest_cylinder, OUTSIDE};
+use super::super::model::{Bound, Candidate, Stage, Term};
+use super::super::segments::{fill_segments, nearest_cylinder, Segments, OUTSIDE};
 use super::super::simd::Simd;
-use super::super::{Evidence, FitnessParams, Scratch};
+#[cfg(test)]
+use super::super::Scratch;
+use super::super::{Evidence, FitnessParams};
 use crate::body::Link;
 
 /// exp(-x) for x >= 0 by (1 - x/256)^256: vectorisable, absolute error below
@@ -74,6 +78,7 @@ pub(crate) fn score_nodes_portable(params: &FitnessParams, best: &[f32], ev: &Ev
 }
 
 /// The mean weighted node score of a pose (eqs. 22–23).
+#[cfg(test)]
 pub(crate) fn data_term(
     params: &FitnessParams,
     links: &[Link],
@@ -82,14 +87,56 @@ pub(crate) fn data_term(
     ev: &Evidence,
     scratch: &mut Scratch,
 ) -> f32 {
-    let n = ev.node_count();
-    if n == 0 {
-        return 0.0;
+    let at = Candidate {
+        params,
+        body_height,
+        points,
+        evidence: ev,
+    };
+    let mut term = NodeTerm {
+        links,
+        init: None,
+        best: &mut scratch.best,
+        segments: &mut scratch.segments,
+    };
+    term.value(&at, &Bound::NEVER)
+}
+
+/// The data term as a [`Term`]: the nodes' distances to the cylinders of
+/// `links`, min-merged with `init` (the distances to the links that do not
+/// move, see [`PartialBase`](crate::fitness::PartialBase)) when given,
+/// scored by eqs. 22-23. `best` and `segments` are reused buffers.
+pub(crate) struct NodeTerm<'a> {
+    pub(crate) links: &'a [Link],
+    pub(crate) init: Option<&'a [f32]>,
+    pub(crate) best: &'a mut Vec<f32>,
+    pub(crate) segments: &'a mut Segments,
+}
+
+impl Term for NodeTerm<'_> {
+    fn stage(&self) -> Stage {
+        Stage::Nodes
     }
-    fill_segments(params, links, body_height, points, &mut scratch.segments);
-    scratch.best.resize(ev.stored_len(), OUTSIDE);
-    nearest_cylinder(&scratch.segments, ev, None, &mut scratch.best);
-    score_nodes(params, &scratch.best, ev)
+
+    fn value(&mut self, at: &Candidate<'_>, _: &Bound<'_>) -> f32 {
+        let ev = at.evidence;
+        if ev.node_count() == 0 {
+            return 0.0;
+        }
+        fill_segments(
+            at.params,
+            self.links,
+            at.body_height,
+            at.points,
+            self.segments,
+        );
+        if let Some(init) = self.init {
+            debug_assert_eq!(init.len(), ev.stored_len(), "base from other evidence");
+        }
+        self.best.resize(ev.stored_len(), OUTSIDE);
+        nearest_cylinder(self.segments, ev, self.init, self.best);
+        score_nodes(at.params, self.best, ev)
+    }
 }
 
 #[cfg(test)]

@@ -3,6 +3,8 @@
 
 use glam::Vec3;
 
+use super::super::model::{Bound, Candidate, Stage, Term};
+
 use super::super::{Evidence, FitnessParams};
 use crate::Joint;
 
@@ -36,6 +38,20 @@ pub(crate) fn stance_term(
         .min(ground.height(points[Joint::RightFoot.index()]));
     let miss = ((low - ANKLE_HEIGHT * body_height).abs() - STANCE_TOLERANCE).max(0.0);
     params.stance_weight * miss / params.coverage_scale
+}
+
+/// [`stance_term`] as a [`Term`].
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct StanceTerm;
+
+impl Term for StanceTerm {
+    fn stage(&self) -> Stage {
+        Stage::Joints
+    }
+
+    fn value(&mut self, at: &Candidate<'_>, _: &Bound<'_>) -> f32 {
+        stance_term(at.params, at.points, at.body_height, at.evidence)
+    }
 }
 
 #[cfg(test)]

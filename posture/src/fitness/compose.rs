@@ -1,0 +1,442 @@
+//! The fitness's own terms composed by the cost model: the whole cost, the
+//! partial cost (only a few links move, the rest fixed in a
+//! [`PartialBase`]), and [`CostModel`], the checked form of the constants
+//! that also takes terms from outside.
+
+use glam::Vec3;
+
+use super::model::{evaluate, Abandon, Candidate, Term};
+use super::segments::{fill_segments, nearest_cylinder, Segments, OUTSIDE};
+use super::terms::collision::CollisionTerm;
+use super::terms::coverage::{coverage_sums, CoverageTerm};
+use super::terms::literal::LiteralTerm;
+use super::terms::node::NodeTerm;
+use super::terms::stance::StanceTerm;
+use super::{Evidence, FitnessForm, FitnessParams, FitnessParamsError};
+use crate::body::{BodyModel, Link};
+
+/// Reusable buffers of one evaluator (one per thread).
+#[derive(Debug, Clone, Default)]
+pub struct Scratch {
+    pub(crate) best: Vec<f32>,
+    pub(crate) segments: Segments,
+    /// The terms' values of the evaluation under way.
+    values: Vec<f32>,
+}
+
+/// Scores a pose (its fitted points, see [`BodyModel::points`]) against the
+/// evidence. `body_height` scales the link radii. Lower is better.
+#[must_use]
+pub fn cost(
+    params: &FitnessParams,
+    body: &BodyModel,
+    body_height: f32,
+    points: &[Vec3],
+    ev: &Evidence,
+    scratch: &mut Scratch,
+) -> f32 {
+    cost_below(
+        params,
+        body,
+        body_height,
+        points,
+        ev,
+        scratch,
+        Abandon::NEVER,
+    )
+}
+
+/// `stop.prior + cost(..)` bit for bit, or, once a lower bound of that
+/// total reaches `stop.limit`, that lower bound (at least the limit): the
+/// terms composed by [`evaluate`](super::model), cheapest first.
+pub(crate) fn cost_below(
+    params: &FitnessParams,
+    body: &BodyModel,
+    body_height: f32,
+    points: &[Vec3],
+    ev: &Evidence,
+    scratch: &mut Scratch,
+    stop: Abandon,
+) -> f32 {
+    whole(
+        params,
+        body,
+        body_height,
+        points,
+        ev,
+        scratch,
+        &mut [],
+        stop,
+    )
+}
+
+/// The whole cost: the data term (eqs. 22-23, or eq. 23 as printed),
+/// collision, stance and coverage, in that order of the sum, then `extra`.
+#[allow(clippy::too_many_arguments)]
+fn whole(
+    params: &FitnessParams,
+    body: &BodyModel,
+    body_height: f32,
+    points: &[Vec3],
+    ev: &Evidence,
+    scratch: &mut Scratch,
+    extra: &mut [&mut dyn Term],
+    stop: Abandon,
+) -> f32 {
+    let links = body.links();
+    let at = Candidate {
+        params,
+        body_height,
+        points,
+        evidence: ev,
+    };
+    let Scratch {
+        best,
+        segments,
+        values,
+    } = scratch;
+    let mut nodes = NodeTerm {
+        links,
+        init: None,
+        best,
+        segments,
+    };
+    let mut literal = LiteralTerm;
+    let data: &mut dyn Term = match params.form {
+        FitnessForm::Literal => &mut literal,
+        FitnessForm::Axis | FitnessForm::Surface => &mut nodes,
+    };
+    let order = body.coverage_order().iter().filter_map(|&k| links.get(k));
+    let mut coverage = CoverageTerm {
+        links: order,
+        n_links: links.len(),
+        fixed: (0.0, 0),
+    };
+    let terms: &mut [&mut dyn Term] =
+        &mut [data, &mut CollisionTerm, &mut StanceTerm, &mut coverage];
+    evaluate(terms, extra, &at, stop, values)
+}
+
+/// The part of a pose's cost that a search over a few links leaves fixed:
+/// the per-node distances to the other links and their coverage penalty.
+/// With it, [`cost_partial`] evaluates only the moving links (a limb's
+/// search then costs a fraction of a full evaluation).
+#[derive(Debug, Clone, Default)]
+pub struct PartialBase {
+    moving: Vec<Link>,
+    best: Vec<f32>,
+    coverage_sum: f32,
+    coverage_count: usize,
+}
+
+impl PartialBase {
+    /// The fixed part of `points`' cost when only the links listed in
+    /// `moving` (indices into [`BodyModel::links`]) change.
+    #[must_use]
+    pub fn new(
+        params: &FitnessParams,
+        body: &BodyModel,
+        body_height: f32,
+        points: &[Vec3],
+        ev: &Evidence,
+        moving: &[usize],
+    ) -> Self {
+        let fixed: Vec<Link> = body
+            .links()
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| !moving.contains(k))
+            .map(|(_, l)| *l)
+            .collect();
+        let moving: Vec<Link> = moving
+            .iter()
+            .filter_map(|&k| body.links().get(k).copied())
+            .collect();
+        let mut segs = Segments::default();
+        fill_segments(params, &fixed, body_height, points, &mut segs);
+        let mut best = vec![OUTSIDE; ev.stored_len()];
+        nearest_cylinder(&segs, ev, None, &mut best);
+        let (coverage_sum, coverage_count) =
+            coverage_sums(params, fixed.iter(), body_height, points, ev, |_| false);
+        PartialBase {
+            moving,
+            best,
+            coverage_sum,
+            coverage_count,
+        }
+    }
+}
+
+/// The cost of a pose that differs from the [`PartialBase`]'s only in its
+/// moving links; equal to [`cost`] (within rounding) for the
+/// [`FitnessForm::Axis`] and [`FitnessForm::Surface`] forms.
+#[must_use]
+pub fn cost_partial(
+    params: &FitnessParams,
+    body_height: f32,
+    points: &[Vec3],
+    ev: &Evidence,
+    scratch: &mut Scratch,
+    base: &PartialBase,
+) -> f32 {
+    cost_partial_below(
+        params,
+        body_height,
+        points,
+        ev,
+        scratch,
+        base,
+        Abandon::NEVER,
+    )
+}
+
+/// [`cost_partial`] with early abandoning, as [`cost_below`] is [`cost`].
+pub(crate) fn cost_partial_below(
+    params: &FitnessParams,
+    body_height: f32,
+    points: &[Vec3],
+    ev: &Evidence,
+    scratch: &mut Scratch,
+    base: &PartialBase,
+    stop: Abandon,
+) -> f32 {
+    partial(
+        params,
+        body_height,
+        points,
+        ev,
+        scratch,
+        base,
+        &mut [],
+        stop,
+    )
+}
+
+/// The partial cost: the data term of the moving links against the fixed
+/// links' distances, collision, stance, the coverage of the moving links
+/// with the fixed links' sum, then `extra`.
+#[allow(clippy::too_many_arguments)]
+fn partial(
+    params: &FitnessParams,
+    body_height: f32,
+    points: &[Vec3],
+    ev: &Evidence,
+    scratch: &mut Scratch,
+    base: &PartialBase,
+    extra: &mut [&mut dyn Term],
+    stop: Abandon,
+) -> f32 {
+    let at = Candidate {
+        params,
+        body_height,
+        points,
+        evidence: ev,
+    };
+    let Scratch {
+        best,
+        segments,
+        values,
+    } = scratch;
+    let mut nodes = NodeTerm {
+        links: &base.moving,
+        init: Some(&base.best),
+        best,
+        segments,
+    };
+    let mut coverage = CoverageTerm {
+        links: base.moving.iter(),
+        n_links: base.moving.len(),
+        fixed: (base.coverage_sum, base.coverage_count),
+    };
+    let terms: &mut [&mut dyn Term] = &mut [
+        &mut nodes,
+        &mut CollisionTerm,
+        &mut StanceTerm,
+        &mut coverage,
+    ];
+    evaluate(terms, extra, &at, stop, values)
+}
+
+/// The fitness's constants, checked, with the body they score: the
+/// fitness's own terms, to which [`CostModel::cost_with`] adds terms from
+/// outside (see [`Term`]).
+#[derive(Debug, Clone, Copy)]
+pub struct CostModel<'m> {
+    params: FitnessParams,
+    body: &'m BodyModel,
+}
+
+impl<'m> CostModel<'m> {
+    /// The model of `body` under `params`, once they pass
+    /// [`FitnessParams::check`].
+    pub fn new(params: &FitnessParams, body: &'m BodyModel) -> Result<Self, FitnessParamsError> {
+        params.check()?;
+        Ok(CostModel {
+            params: *params,
+            body,
+        })
+    }
+
+    /// The constants.
+    #[must_use]
+    pub fn params(&self) -> &FitnessParams {
+        &self.params
+    }
+
+    /// [`cost`] of `points`.
+    #[must_use]
+    pub fn cost(
+        &self,
+        body_height: f32,
+        points: &[Vec3],
+        ev: &Evidence,
+        scratch: &mut Scratch,
+    ) -> f32 {
+        cost(&self.params, self.body, body_height, points, ev, scratch)
+    }
+
+    /// `stop.prior` plus the fitness's own terms plus `extra` (their slots
+    /// after the fitness's own, each computed in its [`Stage`](super::Stage)),
+    /// or, once a lower bound of that total reaches `stop.limit`, that lower
+    /// bound.
+    #[must_use]
+    pub fn cost_with(
+        &self,
+        extra: &mut [&mut dyn Term],
+        body_height: f32,
+        points: &[Vec3],
+        ev: &Evidence,
+        scratch: &mut Scratch,
+        stop: Abandon,
+    ) -> f32 {
+        whole(
+            &self.params,
+            self.body,
+            body_height,
+            points,
+            ev,
+            scratch,
+            extra,
+            stop,
+        )
+    }
+
+    /// As [`CostModel::cost_with`] for a pose that differs from `base`'s
+    /// only in its moving links ([`cost_partial`] plus `extra`).
+    #[allow(clippy::too_many_arguments)]
+    #[must_use]
+    pub fn cost_partial_with(
+        &self,
+        extra: &mut [&mut dyn Term],
+        body_height: f32,
+        points: &[Vec3],
+        ev: &Evidence,
+        scratch: &mut Scratch,
+        base: &PartialBase,
+        stop: Abandon,
+    ) -> f32 {
+        partial(
+            &self.params,
+            body_height,
+            points,
+            ev,
+            scratch,
+            base,
+            extra,
+            stop,
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fitness::test_support::jittered_body;
+    use crate::fitness::{NodeWeighting, Silhouette};
+    use crate::{Intrinsics, Plane};
+
+    #[test]
+    fn an_abandoned_cost_is_a_lower_bound_at_the_limit_and_otherwise_exact() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(11);
+        let body = BodyModel::new(Vec3::NEG_Y);
+        let n = body.point_count();
+        let params = FitnessParams::default();
+        // Evidence: nodes around a standing body, its silhouette (the
+        // projected link samples) and the floor below its feet.
+        let truth = jittered_body(&mut rng, n, 0.0);
+        let mut nodes = Vec::new();
+        for l in body.links() {
+            for k in 0..6 {
+                let t = k as f32 / 5.0;
+                nodes.push(truth[l.from].lerp(truth[l.to], t) + Vec3::new(0.0, 0.0, -0.05));
+            }
+        }
+        let k = Intrinsics::centered(80, 60, 50.0);
+        let (pixels, points): (Vec<_>, Vec<_>) = nodes
+            .iter()
+            .filter_map(|&p| {
+                let (u, v) = k.project(p)?;
+                Some(((u as u32, v as u32), p))
+            })
+            .unzip();
+        let sil = Silhouette::new(&k, &pixels, &points, 1).unwrap();
+        let floor = Plane::from_point_normal(Vec3::new(0.0, 0.0, 0.0), Vec3::Y).unwrap();
+        let ev = Evidence::new(
+            &nodes,
+            &vec![2; nodes.len()],
+            NodeWeighting::InverseDegree,
+            Some(sil),
+        )
+        .unwrap()
+        .with_ground(floor);
+        let moving = body.limb_links(0);
+        let mut scratch = Scratch::default();
+        let (mut exact_seen, mut abandoned) = (0, 0);
+        for _ in 0..400 {
+            let pose = jittered_body(&mut rng, n, 0.12);
+            let base = PartialBase::new(
+                &params,
+                &body,
+                1.7,
+                &jittered_body(&mut rng, n, 0.05),
+                &ev,
+                &moving,
+            );
+            let prior = rng.random_range(0.0..0.05f32);
+            let full = prior + cost(&params, &body, 1.7, &pose, &ev, &mut scratch);
+            let part = prior + cost_partial(&params, 1.7, &pose, &ev, &mut scratch, &base);
+            for (exact, which) in [(full, 0), (part, 1)] {
+                let limit = exact * rng.random_range(0.6..1.4f32);
+                let stop = Abandon { prior, limit };
+                let v = if which == 0 {
+                    cost_below(&params, &body, 1.7, &pose, &ev, &mut scratch, stop)
+                } else {
+                    cost_partial_below(&params, 1.7, &pose, &ev, &mut scratch, &base, stop)
+                };
+                if v < limit {
+                    assert_eq!(v.to_bits(), exact.to_bits(), "below the limit: exact");
+                    exact_seen += 1;
+                } else {
+                    assert!(v <= exact, "{v} above the cost {exact}");
+                    abandoned += usize::from(v < exact);
+                }
+                // Without a limit: the cost itself.
+                let never = Abandon {
+                    prior,
+                    limit: f32::INFINITY,
+                };
+                let w = if which == 0 {
+                    cost_below(&params, &body, 1.7, &pose, &ev, &mut scratch, never)
+                } else {
+                    cost_partial_below(&params, 1.7, &pose, &ev, &mut scratch, &base, never)
+                };
+                assert_eq!(w.to_bits(), exact.to_bits());
+            }
+        }
+        assert!(
+            exact_seen > 100 && abandoned > 100,
+            "{exact_seen} exact, {abandoned} abandoned"
+        );
+    }
+}
