@@ -5,7 +5,7 @@
 
 use glam::Vec3;
 
-use super::model::{evaluate, Abandon, Candidate, Term};
+use super::model::{evaluate, Abandon, Candidate, Slots, Term};
 use super::segments::{fill_segments, nearest_cylinder, Segments, OUTSIDE};
 use super::terms::collision::CollisionTerm;
 use super::terms::coverage::{coverage_sums, CoverageTerm};
@@ -21,7 +21,7 @@ pub struct Scratch {
     pub(crate) best: Vec<f32>,
     pub(crate) segments: Segments,
     /// The terms' values of the evaluation under way.
-    values: Vec<f32>,
+    slots: Slots,
 }
 
 /// Scores a pose (its fitted points, see [`BodyModel::points`]) against the
@@ -93,7 +93,7 @@ fn whole(
     let Scratch {
         best,
         segments,
-        values,
+        slots,
     } = scratch;
     let mut nodes = NodeTerm {
         links,
@@ -114,7 +114,7 @@ fn whole(
     };
     let terms: &mut [&mut dyn Term] =
         &mut [data, &mut CollisionTerm, &mut StanceTerm, &mut coverage];
-    evaluate(terms, extra, &at, stop, values)
+    evaluate(terms, extra, &at, stop, slots)
 }
 
 /// The part of a pose's cost that a search over a few links leaves fixed:
@@ -235,7 +235,7 @@ fn partial(
     let Scratch {
         best,
         segments,
-        values,
+        slots,
     } = scratch;
     let mut nodes = NodeTerm {
         links: &base.moving,
@@ -254,7 +254,7 @@ fn partial(
         &mut StanceTerm,
         &mut coverage,
     ];
-    evaluate(terms, extra, &at, stop, values)
+    evaluate(terms, extra, &at, stop, slots)
 }
 
 /// The fitness's constants, checked, with the body they score: the
@@ -351,9 +351,8 @@ impl<'m> CostModel<'m> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fitness::test_support::jittered_body;
-    use crate::fitness::{NodeWeighting, Silhouette};
-    use crate::{Intrinsics, Plane};
+    use crate::fitness::test_support::{jittered_body, standing_scene};
+    use crate::fitness::NodeWeighting;
 
     #[test]
     fn an_abandoned_cost_is_a_lower_bound_at_the_limit_and_otherwise_exact() {
@@ -362,34 +361,10 @@ mod tests {
         let body = BodyModel::new(Vec3::NEG_Y);
         let n = body.point_count();
         let params = FitnessParams::default();
-        // Evidence: nodes around a standing body, its silhouette (the
-        // projected link samples) and the floor below its feet.
-        let truth = jittered_body(&mut rng, n, 0.0);
-        let mut nodes = Vec::new();
-        for l in body.links() {
-            for k in 0..6 {
-                let t = k as f32 / 5.0;
-                nodes.push(truth[l.from].lerp(truth[l.to], t) + Vec3::new(0.0, 0.0, -0.05));
-            }
-        }
-        let k = Intrinsics::centered(80, 60, 50.0);
-        let (pixels, points): (Vec<_>, Vec<_>) = nodes
-            .iter()
-            .filter_map(|&p| {
-                let (u, v) = k.project(p)?;
-                Some(((u as u32, v as u32), p))
-            })
-            .unzip();
-        let sil = Silhouette::new(&k, &pixels, &points, 1).unwrap();
-        let floor = Plane::from_point_normal(Vec3::new(0.0, 0.0, 0.0), Vec3::Y).unwrap();
-        let ev = Evidence::new(
-            &nodes,
-            &vec![2; nodes.len()],
-            NodeWeighting::InverseDegree,
-            Some(sil),
-        )
-        .unwrap()
-        .with_ground(floor);
+        let (nodes, degrees, sil, floor) = standing_scene(&body, |_| 2);
+        let ev = Evidence::new(&nodes, &degrees, NodeWeighting::InverseDegree, Some(sil))
+            .unwrap()
+            .with_ground(floor);
         let moving = body.limb_links(0);
         let mut scratch = Scratch::default();
         let (mut exact_seen, mut abandoned) = (0, 0);

@@ -61,6 +61,7 @@ mod distance;
 mod evidence;
 mod model;
 mod params;
+mod reference;
 mod segments;
 mod silhouette;
 mod simd;
@@ -75,6 +76,9 @@ pub use evidence::Evidence;
 pub use model::{Abandon, Bound, Candidate, Stage, Term};
 pub use params::{
     FitnessForm, FitnessParams, FitnessParamsError, NodeWeighting, MAX_SAMPLES_PER_LINK,
+};
+pub use reference::{
+    reference_terms, ReferenceEvidence, ReferenceTerms, COVERAGE_TOLERANCE, DATA_TOLERANCE,
 };
 pub use silhouette::Silhouette;
 pub use support::{link_support, LinkSupport};

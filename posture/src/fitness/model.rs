@@ -85,18 +85,10 @@ impl Abandon {
         lb >= self.limit && self.limit < f32::INFINITY
     }
 
-    /// `prior + (((v_0 + v_1) + v_2) + ...)` with slot `slot` (if any) set
-    /// to `partial`.
+    /// `prior + (((v_0 + v_1) + v_2) + ...)`.
     #[inline(always)]
-    fn total(self, values: &[f32], slot: Option<(usize, f32)>) -> f32 {
-        let mut sum = 0.0f32;
-        for (k, &v) in values.iter().enumerate() {
-            sum += match slot {
-                Some((s, partial)) if s == k => partial,
-                _ => v,
-            };
-        }
-        self.prior + sum
+    fn total(self, values: &[f32]) -> f32 {
+        self.prior + values.iter().fold(0.0, |s, &v| s + v)
     }
 }
 
@@ -104,72 +96,87 @@ impl Abandon {
 #[derive(Debug)]
 pub struct Bound<'b> {
     stop: Abandon,
-    values: &'b [f32],
-    slot: usize,
+    /// The sum of the slots before the term's.
+    before: f32,
+    /// The slots after the term's (0 where not yet computed).
+    after: &'b [f32],
 }
 
-impl Bound<'_> {
+impl<'b> Bound<'b> {
     /// A bound that is never reached.
     #[cfg(test)]
     pub(crate) const NEVER: Bound<'static> = Bound {
         stop: Abandon::NEVER,
-        values: &[],
-        slot: 0,
+        before: 0.0,
+        after: &[],
     };
+
+    /// The bound of the term in `slot` of `values`.
+    #[inline(always)]
+    fn new(stop: Abandon, values: &'b [f32], slot: usize) -> Self {
+        Bound {
+            stop,
+            before: values[..slot].iter().fold(0.0, |s, &v| s + v),
+            after: &values[slot + 1..],
+        }
+    }
 
     /// Whether the total, with this term at `partial` (a lower bound of its
     /// value) and the terms not yet computed at 0, reaches the limit.
     #[inline(always)]
     #[must_use]
     pub fn reached(&self, partial: f32) -> bool {
-        self.stop
-            .reached(self.stop.total(self.values, Some((self.slot, partial))))
+        let sum = self.after.iter().fold(self.before + partial, |s, &v| s + v);
+        self.stop.reached(self.stop.prior + sum)
     }
+}
+
+/// The values and stages of the terms of the evaluation under way (reused
+/// buffers).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Slots {
+    values: Vec<f32>,
+    stages: Vec<Stage>,
 }
 
 /// The total of `terms` then `extra` (their slots in that order) for `at`:
 /// `stop.prior + (((t_0 + t_1) + ...))` bit for bit, or, once a lower bound
 /// of it reaches `stop.limit`, that lower bound (at least the limit). The
-/// stages go in [`Stage::ORDER`], the limit checked after each; `values`
-/// is a buffer for the terms' values.
+/// stages go in [`Stage::ORDER`], the limit checked after each.
 pub(crate) fn evaluate(
     terms: &mut [&mut dyn Term],
     extra: &mut [&mut dyn Term],
     at: &Candidate<'_>,
     stop: Abandon,
-    values: &mut Vec<f32>,
+    slots: &mut Slots,
 ) -> f32 {
-    values.clear();
-    values.resize(terms.len() + extra.len(), 0.0);
+    let Slots { values, stages } = slots;
     let first = terms.len();
+    values.clear();
+    values.resize(first + extra.len(), 0.0);
+    stages.clear();
+    stages.extend(terms.iter().map(|t| t.stage()));
+    stages.extend(extra.iter().map(|t| t.stage()));
     for stage in Stage::ORDER {
-        for (slot, term) in terms.iter_mut().enumerate() {
-            compute(&mut **term, stage, slot, at, stop, values);
+        if !stages.contains(&stage) {
+            continue;
         }
-        for (k, term) in extra.iter_mut().enumerate() {
-            compute(&mut **term, stage, first + k, at, stop, values);
+        for slot in 0..values.len() {
+            if stages[slot] != stage {
+                continue;
+            }
+            let term: &mut dyn Term = if slot < first {
+                &mut *terms[slot]
+            } else {
+                &mut *extra[slot - first]
+            };
+            let v = term.value(at, &Bound::new(stop, values, slot));
+            values[slot] = v;
         }
-        let total = stop.total(values, None);
+        let total = stop.total(values);
         if stop.reached(total) {
             return total;
         }
     }
-    stop.total(values, None)
-}
-
-/// `term`'s value into `values[slot]` when it is computed in `stage`.
-#[inline(always)]
-fn compute(
-    term: &mut dyn Term,
-    stage: Stage,
-    slot: usize,
-    at: &Candidate<'_>,
-    stop: Abandon,
-    values: &mut [f32],
-) {
-    if term.stage() == stage {
-        let bound = Bound { stop, values, slot };
-        let v = term.value(at, &bound);
-        values[slot] = v;
-    }
+    stop.total(values)
 }

@@ -3,7 +3,8 @@
 use glam::Vec3;
 
 use super::{Evidence, NodeWeighting, Silhouette};
-use crate::{Intrinsics, Joint};
+use crate::body::BodyModel;
+use crate::{Intrinsics, Joint, Plane};
 
 pub(crate) fn one_link_evidence(nodes: &[Vec3]) -> Evidence {
     Evidence::new(nodes, &vec![2; nodes.len()], NodeWeighting::Uniform, None).unwrap()
@@ -97,4 +98,34 @@ pub(crate) fn jittered_body(rng: &mut impl rand::Rng, count: usize, jitter: f32)
         );
     }
     p
+}
+
+/// Evidence around the standing body of `body` ([`jittered_body`] without
+/// jitter): six nodes along each link, 5 cm in front of it, of `degree(i)`
+/// edges; the silhouette of the nodes in an 80 x 60 image; and the floor
+/// below the feet.
+pub(crate) fn standing_scene(
+    body: &BodyModel,
+    degree: impl Fn(usize) -> usize,
+) -> (Vec<Vec3>, Vec<usize>, Silhouette, Plane) {
+    let truth = jittered_body(&mut rand_pcg::Pcg64Mcg::new(1), body.point_count(), 0.0);
+    let mut nodes = Vec::new();
+    for l in body.links() {
+        for k in 0..6 {
+            let t = k as f32 / 5.0;
+            nodes.push(truth[l.from].lerp(truth[l.to], t) + Vec3::new(0.0, 0.0, -0.05));
+        }
+    }
+    let k = Intrinsics::centered(80, 60, 50.0);
+    let (pixels, points): (Vec<_>, Vec<_>) = nodes
+        .iter()
+        .filter_map(|&p| {
+            let (u, v) = k.project(p)?;
+            Some(((u as u32, v as u32), p))
+        })
+        .unzip();
+    let sil = Silhouette::new(&k, &pixels, &points, 1).unwrap();
+    let floor = Plane::from_point_normal(Vec3::ZERO, Vec3::Y).unwrap();
+    let degrees = (0..nodes.len()).map(degree).collect();
+    (nodes, degrees, sil, floor)
 }

@@ -15,7 +15,7 @@ pub const ANKLE_HEIGHT: f32 = 0.039;
 
 /// Distance (metres) by which the lower ankle may miss [`ANKLE_HEIGHT`]
 /// before the stance term counts: feet stand on their heels, toes or flat.
-const STANCE_TOLERANCE: f32 = 0.02;
+pub(crate) const STANCE_TOLERANCE: f32 = 0.02;
 
 /// The stance term (see the module docs): how far the lower ankle is from
 /// ankle height above the ground, beyond [`STANCE_TOLERANCE`], per
