@@ -5,7 +5,7 @@
 
 use glam::Vec3;
 
-use super::model::{evaluate, Abandon, Candidate, Slots, Term};
+use super::model::{evaluate, Abandon, Candidate, Term};
 use super::segments::{fill_segments, nearest_cylinder, Segments, OUTSIDE};
 use super::terms::collision::CollisionTerm;
 use super::terms::coverage::{coverage_sums, CoverageTerm};
@@ -20,8 +20,6 @@ use crate::body::{BodyModel, Link};
 pub struct Scratch {
     pub(crate) best: Vec<f32>,
     pub(crate) segments: Segments,
-    /// The terms' values of the evaluation under way.
-    slots: Slots,
 }
 
 /// Scores a pose (its fitted points, see [`BodyModel::points`]) against the
@@ -90,11 +88,7 @@ fn whole(
         points,
         evidence: ev,
     };
-    let Scratch {
-        best,
-        segments,
-        slots,
-    } = scratch;
+    let Scratch { best, segments } = scratch;
     let mut nodes = NodeTerm {
         links,
         init: None,
@@ -114,7 +108,7 @@ fn whole(
     };
     let terms: &mut [&mut dyn Term] =
         &mut [data, &mut CollisionTerm, &mut StanceTerm, &mut coverage];
-    evaluate(terms, extra, &at, stop, slots)
+    evaluate(terms, extra, &at, stop)
 }
 
 /// The part of a pose's cost that a search over a few links leaves fixed:
@@ -232,11 +226,7 @@ fn partial(
         points,
         evidence: ev,
     };
-    let Scratch {
-        best,
-        segments,
-        slots,
-    } = scratch;
+    let Scratch { best, segments } = scratch;
     let mut nodes = NodeTerm {
         links: &base.moving,
         init: Some(&base.best),
@@ -254,7 +244,7 @@ fn partial(
         &mut StanceTerm,
         &mut coverage,
     ];
-    evaluate(terms, extra, &at, stop, slots)
+    evaluate(terms, extra, &at, stop)
 }
 
 /// The fitness's constants, checked, with the body they score: the

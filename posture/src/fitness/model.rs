@@ -16,7 +16,7 @@ use glam::Vec3;
 
 use super::{Evidence, FitnessParams};
 
-/// When a term is computed: [`evaluate`] computes the stages in this order
+/// When a term is computed: the cost model computes the stages in this order
 /// (the cheapest first) and checks the limit after each.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Stage {
@@ -131,13 +131,9 @@ impl<'b> Bound<'b> {
     }
 }
 
-/// The values and stages of the terms of the evaluation under way (reused
-/// buffers).
-#[derive(Debug, Clone, Default)]
-pub(crate) struct Slots {
-    values: Vec<f32>,
-    stages: Vec<Stage>,
-}
+/// Terms whose values and stages [`evaluate`] keeps on the stack; more go
+/// to the heap.
+const INLINE_TERMS: usize = 8;
 
 /// The total of `terms` then `extra` (their slots in that order) for `at`:
 /// `stop.prior + (((t_0 + t_1) + ...))` bit for bit, or, once a lower bound
@@ -148,27 +144,49 @@ pub(crate) fn evaluate(
     extra: &mut [&mut dyn Term],
     at: &Candidate<'_>,
     stop: Abandon,
-    slots: &mut Slots,
 ) -> f32 {
-    let Slots { values, stages } = slots;
+    let n = terms.len() + extra.len();
+    if n <= INLINE_TERMS {
+        let mut values = [0.0f32; INLINE_TERMS];
+        let mut stages = [Stage::Joints; INLINE_TERMS];
+        run(terms, extra, at, stop, &mut values[..n], &mut stages[..n])
+    } else {
+        let (mut values, mut stages) = (vec![0.0; n], vec![Stage::Joints; n]);
+        run(terms, extra, at, stop, &mut values, &mut stages)
+    }
+}
+
+/// [`evaluate`] with buffers for the values (zeros) and stages, one per
+/// slot.
+#[inline(always)]
+fn run(
+    terms: &mut [&mut dyn Term],
+    extra: &mut [&mut dyn Term],
+    at: &Candidate<'_>,
+    stop: Abandon,
+    values: &mut [f32],
+    stages: &mut [Stage],
+) -> f32 {
     let first = terms.len();
-    values.clear();
-    values.resize(first + extra.len(), 0.0);
-    stages.clear();
-    stages.extend(terms.iter().map(|t| t.stage()));
-    stages.extend(extra.iter().map(|t| t.stage()));
+    let mut present = 0u8;
+    for (slot, s) in stages.iter_mut().enumerate() {
+        *s = match slot.checked_sub(first) {
+            None => terms[slot].stage(),
+            Some(k) => extra[k].stage(),
+        };
+        present |= 1 << *s as u8;
+    }
     for stage in Stage::ORDER {
-        if !stages.contains(&stage) {
+        if present & (1 << stage as u8) == 0 {
             continue;
         }
         for slot in 0..values.len() {
             if stages[slot] != stage {
                 continue;
             }
-            let term: &mut dyn Term = if slot < first {
-                &mut *terms[slot]
-            } else {
-                &mut *extra[slot - first]
+            let term: &mut dyn Term = match slot.checked_sub(first) {
+                None => &mut *terms[slot],
+                Some(k) => &mut *extra[k],
             };
             let v = term.value(at, &Bound::new(stop, values, slot));
             values[slot] = v;
@@ -179,4 +197,69 @@ pub(crate) fn evaluate(
         }
     }
     stop.total(values)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fitness::test_support::one_link_evidence;
+
+    /// A term of a fixed value, counting its calls.
+    struct Fixed {
+        value: f32,
+        stage: Stage,
+        calls: usize,
+    }
+
+    impl Term for Fixed {
+        fn stage(&self) -> Stage {
+            self.stage
+        }
+
+        fn value(&mut self, _: &Candidate<'_>, _: &Bound<'_>) -> f32 {
+            self.calls += 1;
+            self.value
+        }
+    }
+
+    #[test]
+    fn the_total_sums_in_slot_order_and_stops_after_a_stage() {
+        let params = FitnessParams::default();
+        let ev = one_link_evidence(&[Vec3::ZERO]);
+        let at = Candidate {
+            params: &params,
+            body_height: 1.7,
+            points: &[],
+            evidence: &ev,
+        };
+        // Eleven terms (more than the stack holds), the stages mixed.
+        let stages = [Stage::Samples, Stage::Joints, Stage::Nodes];
+        for limit in [f32::INFINITY, 1.0] {
+            let mut terms: Vec<Fixed> = (0..11)
+                .map(|k| Fixed {
+                    value: 0.1 + 0.37 * k as f32,
+                    stage: stages[k % 3],
+                    calls: 0,
+                })
+                .collect();
+            let expected = terms.iter().fold(0.0f32, |s, t| s + t.value);
+            let (own, extra) = terms.split_at_mut(4);
+            let mut own: Vec<&mut dyn Term> = own.iter_mut().map(|t| t as &mut dyn Term).collect();
+            let mut extra: Vec<&mut dyn Term> =
+                extra.iter_mut().map(|t| t as &mut dyn Term).collect();
+            let stop = Abandon { prior: 0.5, limit };
+            let v = evaluate(&mut own, &mut extra, &at, stop);
+            drop((own, extra));
+            if limit == f32::INFINITY {
+                assert_eq!(v.to_bits(), (0.5 + expected).to_bits());
+                assert!(terms.iter().all(|t| t.calls == 1));
+            } else {
+                // The joint terms alone pass the limit: nothing else runs.
+                assert!(v >= limit && v < 0.5 + expected, "{v}");
+                for t in &terms {
+                    assert_eq!(t.calls, usize::from(t.stage == Stage::Joints));
+                }
+            }
+        }
+    }
 }

@@ -170,6 +170,15 @@ mod avx2 {
     use super::super::terms::collision::CollisionLanes;
     use super::super::{FitnessForm, FitnessParams};
     use crate::body::Link;
+    use std::arch::x86_64::{
+        __m256, __m256i, _mm256_add_epi32, _mm256_add_ps, _mm256_and_ps, _mm256_blendv_ps,
+        _mm256_castps128_ps256, _mm256_castsi256_ps, _mm256_cmp_ps, _mm256_cmpeq_epi32,
+        _mm256_cvtepi32_ps, _mm256_cvttps_epi32, _mm256_div_ps, _mm256_insertf128_ps,
+        _mm256_loadu_ps, _mm256_max_epi32, _mm256_max_ps, _mm256_min_epi32, _mm256_min_ps,
+        _mm256_movemask_ps, _mm256_mul_ps, _mm256_mullo_epi32, _mm256_set1_epi32, _mm256_set1_ps,
+        _mm256_setzero_ps, _mm256_setzero_si256, _mm256_shuffle_ps, _mm256_sub_ps,
+        _mm256_unpackhi_ps, _mm256_unpacklo_ps, _mm_loadu_ps, _CMP_GE_OQ, _CMP_GT_OQ, _CMP_LT_OQ,
+    };
 
     /// [`Silhouette::penalty_sum_portable`] on AVX2 vectors: the projection,
     /// the cell lookup and [`Silhouette::inside_penalty`] for all eight
@@ -194,16 +203,6 @@ mod avx2 {
         n: usize,
         inv_scale: f32,
     ) -> f32 {
-        use std::arch::x86_64::{
-            __m256, __m256i, _mm256_add_epi32, _mm256_add_ps, _mm256_and_ps, _mm256_blendv_ps,
-            _mm256_castps128_ps256, _mm256_castsi256_ps, _mm256_cmp_ps, _mm256_cmpeq_epi32,
-            _mm256_cvtepi32_ps, _mm256_cvttps_epi32, _mm256_div_ps, _mm256_insertf128_ps,
-            _mm256_loadu_ps, _mm256_max_epi32, _mm256_max_ps, _mm256_min_epi32, _mm256_min_ps,
-            _mm256_movemask_ps, _mm256_mul_ps, _mm256_mullo_epi32, _mm256_set1_epi32,
-            _mm256_set1_ps, _mm256_setzero_ps, _mm256_setzero_si256, _mm256_shuffle_ps,
-            _mm256_sub_ps, _mm256_unpackhi_ps, _mm256_unpacklo_ps, _mm_loadu_ps, _CMP_GE_OQ,
-            _CMP_GT_OQ, _CMP_LT_OQ,
-        };
         let Some(k) = sil.projection.as_ref() else {
             return 0.0;
         };
@@ -274,6 +273,58 @@ mod avx2 {
         };
         let (fx, fy) = (unit(cx, i0), unit(cy, j0));
         let mpc = _mm256_mul_ps(z, _mm256_set1_ps(k.cell_size));
+        // SAFETY: the CPU supports AVX2 (this function's contract); the
+        // cells are clamped into the grid.
+        let (d, depth_sum, zw) = unsafe { interpolate(sil, (i0, j0), (fx, fy), (wmax, hmax)) };
+        let seen = _mm256_cmp_ps::<_CMP_GT_OQ>(zw, zero);
+        let depth = _mm256_blendv_ps(zero, _mm256_div_ps(depth_sum, zw), seen);
+        let outside = _mm256_mul_ps(d, mpc);
+        let gap = _mm256_sub_ps(_mm256_add_ps(depth, rho), z);
+        let pen = _mm256_add_ps(
+            outside,
+            _mm256_mul_ps(_mm256_mul_ps(zw, _mm256_max_ps(gap, zero)), half),
+        );
+        // `(pen * inv_scale).min(4.0)`: `min_ps` returns 4 for NaN, as
+        // `f32::min` does.
+        let capped = _mm256_min_ps(
+            _mm256_mul_ps(pen, _mm256_set1_ps(inv_scale)),
+            _mm256_set1_ps(4.0),
+        );
+        // SAFETY: `__m256` is eight `f32` lanes, in order.
+        let capped = unsafe { std::mem::transmute::<__m256, [f32; LANES]>(capped) };
+        let inside = _mm256_movemask_ps(inside);
+        let mut sum = 0.0f32;
+        for (i, &c) in capped.iter().enumerate().take(n.min(LANES)) {
+            sum += if inside & (1 << i) != 0 {
+                c
+            } else {
+                (sil.penalty(Vec3::new(s.x[i], s.y[i], s.z[i]), s.rho[i]) * inv_scale).min(4.0)
+            };
+        }
+        sum
+    }
+
+    /// The bilinear interpolation of [`penalty_sum`] for eight lanes, from
+    /// each lane's cell `(i0, j0)` (clamped into the grid, whose last column
+    /// and row are `(wmax, hmax)`) towards the next by `(fx, fy)`: the
+    /// distance, the weighted depth sum over the corners that have a depth,
+    /// and their weight, as `Silhouette::blend` computes them. Each lane's
+    /// two cells of a row (both channels) are one 16-byte read, and a
+    /// transpose turns the reads into vectors (AVX2 gathers cost several
+    /// times more on AMD's cores).
+    ///
+    /// # Safety
+    /// The CPU must support AVX2, the grid must be readable by vectors and
+    /// the cells must lie in it.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    unsafe fn interpolate(
+        sil: &Silhouette,
+        (i0, j0): (__m256i, __m256i),
+        (fx, fy): (__m256, __m256),
+        (wmax, hmax): (__m256i, __m256i),
+    ) -> (__m256, __m256, __m256) {
+        let (zero, one) = (_mm256_setzero_ps(), _mm256_set1_ps(1.0));
         let one_i = _mm256_set1_epi32(1);
         let j1 = _mm256_min_epi32(_mm256_add_epi32(j0, one_i), hmax);
         let (gx, gy) = (_mm256_sub_ps(one, fx), _mm256_sub_ps(one, fy));
@@ -325,32 +376,7 @@ mod avx2 {
             depth_sum = _mm256_add_ps(depth_sum, _mm256_and_ps(has, _mm256_mul_ps(weight, cz)));
             zw = _mm256_add_ps(zw, _mm256_and_ps(has, weight));
         }
-        let seen = _mm256_cmp_ps::<_CMP_GT_OQ>(zw, zero);
-        let depth = _mm256_blendv_ps(zero, _mm256_div_ps(depth_sum, zw), seen);
-        let outside = _mm256_mul_ps(d, mpc);
-        let gap = _mm256_sub_ps(_mm256_add_ps(depth, rho), z);
-        let pen = _mm256_add_ps(
-            outside,
-            _mm256_mul_ps(_mm256_mul_ps(zw, _mm256_max_ps(gap, zero)), half),
-        );
-        // `(pen * inv_scale).min(4.0)`: `min_ps` returns 4 for NaN, as
-        // `f32::min` does.
-        let capped = _mm256_min_ps(
-            _mm256_mul_ps(pen, _mm256_set1_ps(inv_scale)),
-            _mm256_set1_ps(4.0),
-        );
-        // SAFETY: `__m256` is eight `f32` lanes, in order.
-        let capped = unsafe { std::mem::transmute::<__m256, [f32; LANES]>(capped) };
-        let inside = _mm256_movemask_ps(inside);
-        let mut sum = 0.0f32;
-        for (i, &c) in capped.iter().enumerate().take(n.min(LANES)) {
-            sum += if inside & (1 << i) != 0 {
-                c
-            } else {
-                (sil.penalty(Vec3::new(s.x[i], s.y[i], s.z[i]), s.rho[i]) * inv_scale).min(4.0)
-            };
-        }
-        sum
+        (d, depth_sum, zw)
     }
 
     /// [`Segment::merge_into`] for entry `k` (below 8) on one block's
