@@ -46,7 +46,7 @@ pub fn cost(
 
 /// `stop.prior + cost(..)` bit for bit, or, once a lower bound of that
 /// total reaches `stop.limit`, that lower bound (at least the limit): the
-/// terms composed by [`evaluate`](super::model), cheapest first.
+/// terms composed by the cost model, cheapest first.
 pub(crate) fn cost_below(
     params: &FitnessParams,
     body: &BodyModel,
@@ -56,59 +56,81 @@ pub(crate) fn cost_below(
     scratch: &mut Scratch,
     stop: Abandon,
 ) -> f32 {
-    whole(
-        params,
-        body,
-        body_height,
-        points,
-        ev,
-        scratch,
-        &mut [],
-        stop,
-    )
+    let at = Candidate::new(params, body_height, points, ev);
+    own_cost(&at, Moving::All(body), scratch, &mut [], stop)
 }
 
-/// The whole cost: the data term (eqs. 22-23, or eq. 23 as printed),
-/// collision, stance and coverage, in that order of the sum, then `extra`.
-#[allow(clippy::too_many_arguments)]
-fn whole(
-    params: &FitnessParams,
-    body: &BodyModel,
-    body_height: f32,
-    points: &[Vec3],
-    ev: &Evidence,
+/// The links the fitness's own terms score.
+#[derive(Clone, Copy)]
+enum Moving<'a> {
+    /// All of the body's.
+    All(&'a BodyModel),
+    /// The moving links of a partial cost, the rest fixed in the base.
+    Part(&'a PartialBase),
+}
+
+/// The fitness's own terms of `at` (their slots in the order data,
+/// collision, stance, coverage), then `extra`, through the cost model.
+/// The whole cost's data term is eq. 23 as printed for
+/// [`FitnessForm::Literal`], the nodes' distances to all links otherwise; a
+/// partial cost's is the distances to the moving links min-merged with the
+/// base's, and its coverage adds the moving links' samples to the base's.
+fn own_cost(
+    at: &Candidate<'_>,
+    moving: Moving<'_>,
     scratch: &mut Scratch,
     extra: &mut [&mut dyn Term],
     stop: Abandon,
 ) -> f32 {
-    let links = body.links();
-    let at = Candidate {
-        params,
-        body_height,
-        points,
-        evidence: ev,
-    };
     let Scratch { best, segments } = scratch;
-    let mut nodes = NodeTerm {
-        links,
-        init: None,
-        best,
-        segments,
-    };
-    let mut literal = LiteralTerm;
-    let data: &mut dyn Term = match params.form {
-        FitnessForm::Literal => &mut literal,
-        FitnessForm::Axis | FitnessForm::Surface => &mut nodes,
-    };
-    let order = body.coverage_order().iter().filter_map(|&k| links.get(k));
-    let mut coverage = CoverageTerm {
-        links: order,
-        n_links: links.len(),
-        fixed: (0.0, 0),
-    };
+    match moving {
+        Moving::All(body) => {
+            let links = body.links();
+            let nodes = NodeTerm {
+                links,
+                init: None,
+                best,
+                segments,
+            };
+            let coverage = CoverageTerm {
+                links: body.coverage_order().iter().filter_map(|&k| links.get(k)),
+                n_links: links.len(),
+                fixed: (0.0, 0),
+            };
+            let literal = at.params.form == FitnessForm::Literal;
+            with_terms(at, nodes, literal, coverage, extra, stop)
+        }
+        Moving::Part(base) => {
+            let nodes = NodeTerm {
+                links: &base.moving,
+                init: Some(&base.best),
+                best,
+                segments,
+            };
+            let coverage = CoverageTerm {
+                links: base.moving.iter(),
+                n_links: base.moving.len(),
+                fixed: (base.coverage_sum, base.coverage_count),
+            };
+            with_terms(at, nodes, false, coverage, extra, stop)
+        }
+    }
+}
+
+/// [`own_cost`] once its data and coverage terms are set up.
+fn with_terms<'a, I: Iterator<Item = &'a Link> + Clone>(
+    at: &Candidate<'_>,
+    mut nodes: NodeTerm<'_>,
+    literal: bool,
+    mut coverage: CoverageTerm<I>,
+    extra: &mut [&mut dyn Term],
+    stop: Abandon,
+) -> f32 {
+    let mut printed = LiteralTerm;
+    let data: &mut dyn Term = if literal { &mut printed } else { &mut nodes };
     let terms: &mut [&mut dyn Term] =
         &mut [data, &mut CollisionTerm, &mut StanceTerm, &mut coverage];
-    evaluate(terms, extra, &at, stop)
+    evaluate(terms, extra, at, stop)
 }
 
 /// The part of a pose's cost that a search over a few links leaves fixed:
@@ -194,57 +216,8 @@ pub(crate) fn cost_partial_below(
     base: &PartialBase,
     stop: Abandon,
 ) -> f32 {
-    partial(
-        params,
-        body_height,
-        points,
-        ev,
-        scratch,
-        base,
-        &mut [],
-        stop,
-    )
-}
-
-/// The partial cost: the data term of the moving links against the fixed
-/// links' distances, collision, stance, the coverage of the moving links
-/// with the fixed links' sum, then `extra`.
-#[allow(clippy::too_many_arguments)]
-fn partial(
-    params: &FitnessParams,
-    body_height: f32,
-    points: &[Vec3],
-    ev: &Evidence,
-    scratch: &mut Scratch,
-    base: &PartialBase,
-    extra: &mut [&mut dyn Term],
-    stop: Abandon,
-) -> f32 {
-    let at = Candidate {
-        params,
-        body_height,
-        points,
-        evidence: ev,
-    };
-    let Scratch { best, segments } = scratch;
-    let mut nodes = NodeTerm {
-        links: &base.moving,
-        init: Some(&base.best),
-        best,
-        segments,
-    };
-    let mut coverage = CoverageTerm {
-        links: base.moving.iter(),
-        n_links: base.moving.len(),
-        fixed: (base.coverage_sum, base.coverage_count),
-    };
-    let terms: &mut [&mut dyn Term] = &mut [
-        &mut nodes,
-        &mut CollisionTerm,
-        &mut StanceTerm,
-        &mut coverage,
-    ];
-    evaluate(terms, extra, &at, stop)
+    let at = Candidate::new(params, body_height, points, ev);
+    own_cost(&at, Moving::Part(base), scratch, &mut [], stop)
 }
 
 /// The fitness's constants, checked, with the body they score: the
@@ -299,16 +272,8 @@ impl<'m> CostModel<'m> {
         scratch: &mut Scratch,
         stop: Abandon,
     ) -> f32 {
-        whole(
-            &self.params,
-            self.body,
-            body_height,
-            points,
-            ev,
-            scratch,
-            extra,
-            stop,
-        )
+        let at = Candidate::new(&self.params, body_height, points, ev);
+        own_cost(&at, Moving::All(self.body), scratch, extra, stop)
     }
 
     /// As [`CostModel::cost_with`] for a pose that differs from `base`'s
@@ -325,16 +290,8 @@ impl<'m> CostModel<'m> {
         base: &PartialBase,
         stop: Abandon,
     ) -> f32 {
-        partial(
-            &self.params,
-            body_height,
-            points,
-            ev,
-            scratch,
-            base,
-            extra,
-            stop,
-        )
+        let at = Candidate::new(&self.params, body_height, points, ev);
+        own_cost(&at, Moving::Part(base), scratch, extra, stop)
     }
 }
 

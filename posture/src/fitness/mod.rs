@@ -45,16 +45,65 @@
 //! on the floor (as in a bend) does not.
 //!
 //! Node weights (eqs. 24–25, ERRATA 15): uniform, the literal degree, or its
-//! inverse ([`NodeWeighting`]).//!
-//! How the parts fit: [`FitnessParams`] (`params`) are checked once; the
-//! [`Silhouette`] (`silhouette`, with the distance transform of `distance`)
-//! and the GNG nodes make the [`Evidence`] (`evidence`); `segments` turns a
-//! pose's links into cylinders for the data term; each term lives in a
-//! file of its own under `terms`; `model` is the term interface and the
-//! one composition (cheapest first, early abandoning), which `compose`
-//! applies to the fitness's own terms, whole or partial; `support` scores the links one
-//! by one for confidence; `reference` is the plain fitness the fast path is
-//! tested against. Every vector instruction is in `simd`.
+//! inverse ([`NodeWeighting`]).
+//!
+//! # How the parts fit
+//!
+//! - `params`: [`FitnessParams`], checked by [`FitnessParams::check`] into
+//!   one [`FitnessParamsError`] variant per invariant;
+//! - `silhouette` and `distance`: the [`Silhouette`] and its distance
+//!   transform; `evidence`: the GNG nodes, their weights and the silhouette
+//!   as one frame's [`Evidence`];
+//! - `segments`: a pose's links as cylinders, and each node's nearest one;
+//! - `terms`: one file a term (data, coverage, collision, stance, the
+//!   printed eq. 23);
+//! - `model`: the [`Term`] interface and the one composition, which sums
+//!   the terms in a fixed order, computes them cheapest [`Stage`] first and
+//!   abandons at the limit; `compose` runs the fitness's own terms through
+//!   it, whole ([`cost`]) or partial ([`cost_partial`]), and [`CostModel`]
+//!   (the checked form of the constants) adds terms from outside;
+//! - `support`: per-link support for confidence ([`link_support`]);
+//! - `reference`: the plain fitness the fast path is tested against
+//!   ([`reference_terms`]);
+//! - `simd`: every vector instruction, behind safe functions.
+//!
+//! # Adding a term
+//!
+//! Implement [`Term`] (its [`Stage`] and its value for a [`Candidate`]) and
+//! pass it to [`CostModel::cost_with`]; a term that adds up its value in
+//! steps may stop once [`Bound::reached`] says so:
+//!
+//! ```
+//! use posture::body::BodyModel;
+//! use posture::fitness::{
+//!     Abandon, Bound, Candidate, CostModel, Evidence, FitnessParams, NodeWeighting, Scratch,
+//!     Stage, Term,
+//! };
+//! use glam::Vec3;
+//!
+//! /// Keeps the head (joint 0) at least 1 m in front of the camera.
+//! struct HeadInFront;
+//!
+//! impl Term for HeadInFront {
+//!     fn stage(&self) -> Stage {
+//!         Stage::Joints
+//!     }
+//!     fn value(&mut self, at: &Candidate<'_>, _: &Bound<'_>) -> f32 {
+//!         (1.0 - at.points[0].z).max(0.0)
+//!     }
+//! }
+//!
+//! let body = BodyModel::new(Vec3::NEG_Y);
+//! let model = CostModel::new(&FitnessParams::default(), &body)?;
+//! let mut points = vec![Vec3::new(0.0, 0.0, 3.0); body.point_count()];
+//! points[0].z = 0.5;
+//! let ev = Evidence::new(&[Vec3::new(0.0, 0.0, 3.0)], &[2], NodeWeighting::Uniform, None)?;
+//! let mut scratch = Scratch::default();
+//! let own = model.cost(1.7, &points, &ev, &mut scratch);
+//! let with = model.cost_with(&mut [&mut HeadInFront], 1.7, &points, &ev, &mut scratch, Abandon::NEVER);
+//! assert_eq!(with, own + 0.5);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 mod compose;
 mod distance;

@@ -48,6 +48,25 @@ pub struct Candidate<'a> {
     pub evidence: &'a Evidence,
 }
 
+impl<'a> Candidate<'a> {
+    /// The candidate `points` of a body `body_height` tall against
+    /// `evidence` under `params`.
+    #[must_use]
+    pub fn new(
+        params: &'a FitnessParams,
+        body_height: f32,
+        points: &'a [Vec3],
+        evidence: &'a Evidence,
+    ) -> Self {
+        Candidate {
+            params,
+            body_height,
+            points,
+            evidence,
+        }
+    }
+}
+
 /// One term of the fitness: a non-negative cost of a [`Candidate`].
 ///
 /// A term that adds its value up in steps may report each partial value (a

@@ -87,12 +87,7 @@ pub(crate) fn data_term(
     ev: &Evidence,
     scratch: &mut Scratch,
 ) -> f32 {
-    let at = Candidate {
-        params,
-        body_height,
-        points,
-        evidence: ev,
-    };
+    let at = Candidate::new(params, body_height, points, ev);
     let mut term = NodeTerm {
         links,
         init: None,
