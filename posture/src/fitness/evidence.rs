@@ -48,11 +48,7 @@ impl Evidence {
                 what: "GNG node position".into(),
             });
         }
-        let weight = |k: usize| match weighting {
-            NodeWeighting::Uniform => 1.0,
-            NodeWeighting::Degree => k as f32,
-            NodeWeighting::InverseDegree => 1.0 / k.max(1) as f32,
-        };
+        let weight = |k: usize| weighting.weight(k);
         let mut order: Vec<u32> = (0..nodes.len() as u32).collect();
         let mut blocks = Vec::with_capacity(nodes.len().div_ceil(BLOCK));
         spatial_order(nodes, &mut order, &mut blocks);

@@ -27,6 +27,20 @@ pub enum NodeWeighting {
     InverseDegree,
 }
 
+impl NodeWeighting {
+    /// The weight of a node with `degree` edges (eqs. 24-25, ERRATA 15); a
+    /// node without edges weighs as one with one by the inverse degree.
+    #[inline]
+    #[must_use]
+    pub fn weight(self, degree: usize) -> f32 {
+        match self {
+            NodeWeighting::Uniform => 1.0,
+            NodeWeighting::Degree => degree as f32,
+            NodeWeighting::InverseDegree => 1.0 / degree.max(1) as f32,
+        }
+    }
+}
+
 /// Constants of the fitness; every length in metres.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FitnessParams {

@@ -15,7 +15,7 @@
 use glam::Vec3;
 
 use super::terms::stance::{ANKLE_HEIGHT, STANCE_TOLERANCE};
-use super::{FitnessForm, FitnessParams, NodeWeighting, Silhouette};
+use super::{FitnessForm, FitnessParams, Silhouette};
 use crate::body::{BodyModel, LinkKind};
 use crate::{Joint, Plane};
 
@@ -92,15 +92,6 @@ pub fn reference_terms(
     }
 }
 
-/// The weight of a node of `degree` edges (eqs. 24-25, ERRATA 15).
-fn node_weight(weighting: NodeWeighting, degree: usize) -> f32 {
-    match weighting {
-        NodeWeighting::Uniform => 1.0,
-        NodeWeighting::Degree => degree as f32,
-        NodeWeighting::InverseDegree => 1.0 / degree.max(1) as f32,
-    }
-}
-
 /// The distance from `p` to the segment `a`-`b`.
 fn to_segment(p: Vec3, a: Vec3, b: Vec3) -> f32 {
     let ab = b - a;
@@ -162,7 +153,7 @@ fn data(
     let mut sum = 0.0f32;
     let mut weight = 0.0f32;
     for (&g, &k) in ev.nodes.iter().zip(ev.degrees) {
-        let w = node_weight(params.weighting, k);
+        let w = params.weighting.weight(k);
         sum += w * node_score(params, body, height, points, g);
         weight += w;
     }

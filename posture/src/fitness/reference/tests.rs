@@ -9,6 +9,7 @@ use crate::fitness::terms::coverage::coverage_sums;
 use crate::fitness::terms::node::data_term;
 use crate::fitness::terms::stance::stance_term;
 use crate::fitness::test_support::{jittered_body, standing_scene};
+use crate::fitness::NodeWeighting;
 use crate::fitness::{cost, cost_partial, Evidence, PartialBase, Scratch};
 
 /// Runs `check` on 150 poses around the standing body (up to 12 cm off)
@@ -114,9 +115,9 @@ fn the_whole_and_partial_costs_are_the_reference_within_tolerance() {
 
 #[test]
 fn node_weights_follow_eqs_24_and_25() {
-    assert_eq!(node_weight(NodeWeighting::Uniform, 4), 1.0);
-    assert_eq!(node_weight(NodeWeighting::Degree, 4), 4.0);
-    assert_eq!(node_weight(NodeWeighting::InverseDegree, 4), 0.25);
+    assert_eq!(NodeWeighting::Uniform.weight(4), 1.0);
+    assert_eq!(NodeWeighting::Degree.weight(4), 4.0);
+    assert_eq!(NodeWeighting::InverseDegree.weight(4), 0.25);
     // a node without edges weighs as one with one
-    assert_eq!(node_weight(NodeWeighting::InverseDegree, 0), 1.0);
+    assert_eq!(NodeWeighting::InverseDegree.weight(0), 1.0);
 }

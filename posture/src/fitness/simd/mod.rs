@@ -180,8 +180,8 @@ mod avx2 {
         _mm256_unpackhi_ps, _mm256_unpacklo_ps, _mm_loadu_ps, _CMP_GE_OQ, _CMP_GT_OQ, _CMP_LT_OQ,
     };
 
-    /// [`Silhouette::penalty_sum_portable`] on AVX2 vectors: the projection,
-    /// the cell lookup and [`Silhouette::inside_penalty`] for all eight
+    /// `Silhouette::penalty_sum_portable` on AVX2 vectors: the projection,
+    /// the cell lookup and `Silhouette::inside_penalty` for all eight
     /// lanes at once. Each lane's two cells of a row (both channels) are one
     /// 16-byte read, and a transpose turns the reads into vectors (AVX2
     /// gathers cost several times more on AMD's cores). The
@@ -190,7 +190,7 @@ mod avx2 {
     /// penalty equals the portable one bit for bit; the lanes are then added
     /// in order. A corner without depth adds `w * 0` to the depth sum and
     /// nothing to its weight, as the portable branch skips it. Lanes
-    /// outside the image take [`Silhouette::penalty`] one at a time; their
+    /// outside the image take `Silhouette::penalty` one at a time; their
     /// cells are clamped into the grid, so the reads stay inside it.
     ///
     /// # Safety
@@ -304,7 +304,7 @@ mod avx2 {
         sum
     }
 
-    /// The bilinear interpolation of [`penalty_sum`] for eight lanes, from
+    /// The bilinear interpolation of `penalty_sum` for eight lanes, from
     /// each lane's cell `(i0, j0)` (clamped into the grid, whose last column
     /// and row are `(wmax, hmax)`) towards the next by `(fx, fy)`: the
     /// distance, the weighted depth sum over the corners that have a depth,
@@ -379,9 +379,9 @@ mod avx2 {
         (d, depth_sum, zw)
     }
 
-    /// [`Segment::merge_into`] for entry `k` (below 8) on one block's
+    /// `Segment::merge_into` for entry `k` (below 8) on one block's
     /// coordinates `p` and distances `d`, on AVX2 vectors: the operations of
-    /// [`Segment::surface_distance`] in its order (no fused multiply-add;
+    /// `Segment::surface_distance` in its order (no fused multiply-add;
     /// the vector maximum, minimum and blend pick as its comparisons do),
     /// the entry's fields broadcast straight from the group.
     ///
@@ -425,7 +425,7 @@ mod avx2 {
         _mm256_min_ps(e, d)
     }
 
-    /// [`CollisionLanes::distances_portable`] on AVX2 vectors, bit for bit:
+    /// `CollisionLanes::distances_portable` on AVX2 vectors, bit for bit:
     /// no fused multiply-add; `max` returns its second operand (1e-12) for
     /// NaN as `f32::max` does, and the clamp, by comparisons, keeps NaN as
     /// `f32::clamp` does.
@@ -472,8 +472,8 @@ mod avx2 {
         out
     }
 
-    /// [`fill_segments_portable`] eight links at a time on AVX2 vectors: the
-    /// operations of [`Segment::new`] in its order (no fused multiply-add; the
+    /// `fill_segments_portable` eight links at a time on AVX2 vectors: the
+    /// operations of `Segment::new` in its order (no fused multiply-add; the
     /// vector `min` and `max` pick as glam's comparisons do, and the length's
     /// floor as `f32::max` does, NaN included), so the same segments bit for
     /// bit.
@@ -561,7 +561,7 @@ mod avx2 {
         }
     }
 
-    /// [`nearest_cylinder_portable`] compiled for AVX2: eight nodes per
+    /// `nearest_cylinder_portable` compiled for AVX2: eight nodes per
     /// instruction instead of four. Only plain multiplies, adds and square
     /// roots (no fused multiply-add), so its results equal the portable
     /// build's bit for bit. With eight cylinders or more it also tests each
@@ -570,7 +570,7 @@ mod avx2 {
     /// cylinders that may touch the block in the same order: the minima, and
     /// so the results, are the same. Fewer cylinders (a limb's) are tested one
     /// at a time, as the portable loop does, which is faster for them. The
-    /// hits run [`SegmentGroup::merge_avx2`] on the block's coordinates,
+    /// hits run `merge` on the block's coordinates,
     /// loaded once a block.
     ///
     /// # Safety
@@ -656,7 +656,7 @@ mod avx2 {
         }
     }
 
-    /// [`score_nodes_portable`] on AVX2 vectors, one per block: the same
+    /// `score_nodes_portable` on AVX2 vectors, one per block: the same
     /// operations in the same order (no fused multiply-add; `min` and `max`
     /// pick as its comparisons do for numbers, and no distance is NaN), so the
     /// same value bit for bit.
@@ -700,16 +700,16 @@ mod avx2 {
         sum / ev.weight_sum
     }
 
-    /// [`coverage_sums_portable`] with each link's samples placed by one AVX2
+    /// `coverage_sums_portable` with each link's samples placed by one AVX2
     /// vector operation per coordinate (`a + ab t` as glam computes it, no
     /// fused multiply-add) into a staging area twice a batch long, and each
-    /// full batch scored by [`Silhouette::penalty_sum_avx2`]: the same samples
+    /// full batch scored by `penalty_sum`: the same samples
     /// in the same batches, so the same sums bit for bit.
     ///
     /// # Safety
     /// The CPU must support AVX2, `ev`'s silhouette must be
     /// [readable by vectors](Silhouette::vector_readable) and
-    /// `params.samples_per_link` at most [`LANES`].
+    /// `params.samples_per_link` at most `LANES`.
     #[target_feature(enable = "avx2")]
     pub(super) unsafe fn coverage_sums<'a>(
         params: &FitnessParams,
