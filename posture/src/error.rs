@@ -147,6 +147,9 @@ pub enum Error {
     /// A tracker setting that breaks its invariant.
     #[error(transparent)]
     TrackerParams(#[from] crate::tracker::TrackerParamsError),
+    /// A fitness constant out of its range.
+    #[error(transparent)]
+    Fitness(#[from] crate::fitness::FitnessParamsError),
 }
 
 impl Error {
