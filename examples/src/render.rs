@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use posture::synth::{
+use posture_synth::{
     render_joints_sequence, render_sequence, Bvh, GroundTruth, JointMotion, JointsFormat,
     NoiseModel, RenderConfig,
 };

@@ -311,7 +311,7 @@ fn landmarks(f: &Kinect20) -> Option<Landmarks> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Joint;
+    use posture::Joint;
 
     fn msr_frame() -> String {
         // a person 2.7 m away facing the sensor (MSR order, x y z c)

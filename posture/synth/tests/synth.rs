@@ -4,16 +4,17 @@
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
-use posture::{
-    render_sequence, rerender_sequence, BodyShape, Bvh, CameraPlacement, Error, GroundTruth, Joint,
-    JointSet, NoiseModel, RenderConfig, Sequence, SyntheticScene, EXAMPLE_BVH,
+use posture::{Joint, JointSet, Sequence};
+use posture_synth::{
+    render_sequence, rerender_sequence, BodyShape, Bvh, CameraPlacement, Error, GroundTruth,
+    NoiseModel, RenderConfig, SyntheticScene, EXAMPLE_BVH,
 };
 
 /// The CMU clips folder, or `None` (with a notice) when the data is absent.
 fn cmu_dir() -> Option<PathBuf> {
     let base = std::env::var_os("POSTURE_DATA_DIR")
         .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data"));
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data"));
     let dir = base.join("cmu-mocap");
     if dir.is_dir() {
         Some(dir)
@@ -84,10 +85,11 @@ fn every_clip_parses_into_a_rigid_skeleton() {
                 .all(|p| p.is_some_and(|p| p.is_finite())),
             "{name}"
         );
-        // bone lengths do not change with the motion: the kinematics are right
+        // bone lengths do not change with the motion: the kinematics are
+        // right (the hand, at the palm, turns with the wrist: not a bone)
         let bones = [
             (Joint::LeftShoulder, Joint::LeftElbow),
-            (Joint::RightElbow, Joint::RightHand),
+            (Joint::RightShoulder, Joint::RightElbow),
             (Joint::LeftHip, Joint::LeftKnee),
             (Joint::RightKnee, Joint::RightFoot),
             (Joint::LeftHip, Joint::RightHip),

@@ -27,8 +27,10 @@
 
 mod body;
 mod bvh;
+mod bvh_data;
 mod bvh_parse;
 mod config;
+mod error;
 mod joints_motion;
 mod mapping;
 mod noise;
@@ -41,14 +43,16 @@ use std::path::Path;
 
 pub use body::BodyShape;
 pub use bvh::Bvh;
+pub use bvh_parse::{MAX_BVH_DEPTH, MAX_BVH_FRAMES, MAX_BVH_JOINTS};
 pub use config::{GroundTruth, RenderConfig, DETACHED_FIRST_FRAME_JUMP};
+pub use error::{BvhLimit, Error};
 pub use joints_motion::{JointMotion, JointsFormat, MSR_ACTION3D_FPS, UTKINECT_ID_RATE};
 pub use mapping::{HEAD_CENTRE_ABOVE_HEAD_BONE, PALM_ALONG_HAND};
 pub use noise::NoiseModel;
 pub use placement::CameraPlacement;
 pub use scene::{RenderedFrame, SyntheticScene};
 
-use crate::{Error, SequenceMeta, SequenceWriter};
+use posture::{SequenceMeta, SequenceWriter};
 
 /// A tiny humanoid BVH for examples and tests: 21 joints with the original
 /// CMU/MotionBuilder names (`Hips`, `LeftUpLeg`, `LeftArm`, ...),
@@ -174,7 +178,7 @@ fn write_scene(
     for i in 0..scene.frame_count() {
         let frame = scene.render(i)?;
         let n = writer.write_frame(&frame.depth)?;
-        if let Some(hip) = frame.joints.get(crate::Joint::CenterHip) {
+        if let Some(hip) = frame.joints.get(posture::Joint::CenterHip) {
             range = (range.0.min(hip.z), range.1.max(hip.z));
         }
         in_view += usize::from(scene.joints_in_view(i)?);
