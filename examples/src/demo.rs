@@ -8,7 +8,7 @@ use posture::eval::Accuracy;
 use posture::synth::{rerender_sequence, Bvh, RenderConfig};
 use posture::{Joint, Pipeline, Sequence};
 
-use crate::cli::{Args, CliError};
+use crate::cli::{CliError, RunOpts};
 use crate::draw::{self, Canvas};
 
 /// The bundled clip: CMU subject 2, trial 1 (walk); see `examples/data/README.md`.
@@ -40,7 +40,7 @@ pub fn run(out: &Path, seed: u64) -> Result<(), CliError> {
         t.elapsed().as_secs_f64()
     );
     let seq = Sequence::open(&seq_dir)?;
-    let mut params = crate::cli::run_params(&Args::default())?.pipeline;
+    let mut params = crate::cli::run_params(&RunOpts::default())?.pipeline;
     params.tracker.seed = seed;
     let mut pipeline = Pipeline::for_sequence(&seq, params)?;
     let k = *seq.intrinsics();

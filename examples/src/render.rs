@@ -1,101 +1,161 @@
-//! `posture render`: a synthetic depth sequence from a BVH clip.
+//! `posture render`: a synthetic depth sequence from a BVH clip. Only the
+//! command line is here; the renderer is the library's.
 
-use std::path::Path;
+use std::path::PathBuf;
 
+use clap::{Args, ValueEnum};
 use posture::synth::{render_sequence, Bvh, GroundTruth, NoiseModel, RenderConfig};
 
-use crate::cli::{Args, CliError};
+use crate::cli::CliError;
+
+/// At most this many frames of T-pose hold or blend: a longer still pose
+/// says nothing more, and the renderer keeps the poses in memory.
+pub const MAX_TPOSE_FRAMES: usize = 100_000;
+/// At most this many output frames (`--frames`).
+pub const MAX_FRAMES: usize = 1_000_000;
+/// At most this many BVH frames per output frame, or to start at.
+pub const MAX_STEP: usize = 1_000_000;
+
+fn count(max: usize) -> clap::builder::RangedU64ValueParser<usize> {
+    clap::builder::RangedU64ValueParser::<usize>::new().range(0..=max as u64)
+}
+
+fn positive(max: usize) -> clap::builder::RangedU64ValueParser<usize> {
+    clap::builder::RangedU64ValueParser::<usize>::new().range(1..=max as u64)
+}
+
+/// The sensor noise of `--noise`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum NoiseArg {
+    /// Kinect v1: depth-dependent noise, quantisation, dropouts at edges.
+    Kinect,
+    /// Exact depth.
+    None,
+}
+
+/// The ground truth of `--truth`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum TruthArg {
+    /// Only the joints that project inside the image.
+    InView,
+    /// All 16 joints in every frame.
+    All,
+}
+
+/// Options of `posture render`.
+#[derive(Debug, Clone, Args)]
+pub struct RenderArgs {
+    /// The motion clip (BVH).
+    #[arg(value_name = "FILE_BVH")]
+    pub bvh: PathBuf,
+    /// The sequence folder to write (must not hold a sequence yet).
+    #[arg(long, value_name = "SEQUENCE_DIR")]
+    pub out: PathBuf,
+    /// Image width, pixels (16 to 4096).
+    #[arg(long, default_value_t = RenderConfig::default().width)]
+    pub width: u32,
+    /// Image height, pixels (16 to 4096).
+    #[arg(long, default_value_t = RenderConfig::default().height)]
+    pub height: u32,
+    /// Focal length, pixels (fx = fy; principal point at the centre).
+    #[arg(long, default_value_t = RenderConfig::default().focal)]
+    pub focal: f64,
+    /// Camera distance from the subject's start, metres.
+    #[arg(long, default_value_t = RenderConfig::default().camera.distance)]
+    pub distance: f32,
+    /// Camera height above the floor, metres.
+    #[arg(long, default_value_t = RenderConfig::default().camera.height)]
+    pub camera_height: f32,
+    /// Camera yaw about the subject, degrees (negative: to the subject's right).
+    #[arg(long, default_value_t = RenderConfig::default().camera.yaw_deg, allow_negative_numbers = true)]
+    pub yaw: f32,
+    /// Camera tilt down, degrees.
+    #[arg(long, default_value_t = RenderConfig::default().camera.pitch_deg, allow_negative_numbers = true)]
+    pub pitch: f32,
+    /// Body height scale (0.5 to 1.5; 1 is the clip's rig).
+    #[arg(long, default_value_t = RenderConfig::default().body.height_scale)]
+    pub body_scale: f32,
+    /// Body girth scale (0.5 to 2).
+    #[arg(long, default_value_t = RenderConfig::default().body.girth_scale)]
+    pub girth_scale: f32,
+    /// Sensor noise.
+    #[arg(long, value_enum, default_value_t = NoiseArg::Kinect)]
+    pub noise: NoiseArg,
+    /// Seed of the noise; the same seed gives bit-identical frames.
+    #[arg(long, default_value_t = RenderConfig::default().seed)]
+    pub seed: u64,
+    /// BVH frames per output frame (2 turns 60 fps clips into 30 fps).
+    #[arg(long, default_value_t = RenderConfig::default().frame_step, value_parser = positive(MAX_STEP))]
+    pub step: usize,
+    /// The first BVH frame of motion.
+    #[arg(long, default_value_t = RenderConfig::default().start_frame, value_parser = count(MAX_STEP))]
+    pub start: usize,
+    /// At most this many output frames, T-pose included [default: the whole clip].
+    #[arg(long, value_parser = positive(MAX_FRAMES))]
+    pub frames: Option<usize>,
+    /// Output frames of T-pose before the motion (at most 100000).
+    #[arg(long, default_value_t = RenderConfig::default().tpose_hold, value_parser = count(MAX_TPOSE_FRAMES))]
+    pub hold: usize,
+    /// Output frames of the blend from the T-pose into the motion (at most 100000).
+    #[arg(long, default_value_t = RenderConfig::default().tpose_blend, value_parser = count(MAX_TPOSE_FRAMES))]
+    pub blend: usize,
+    /// A wall this many metres behind the subject's start [default: 1.5].
+    #[arg(long)]
+    pub wall: Option<f32>,
+    /// Render no floor.
+    #[arg(long)]
+    pub no_floor: bool,
+    /// Which joints joints.csv holds.
+    #[arg(long, value_enum, default_value_t = TruthArg::InView)]
+    pub truth: TruthArg,
+}
 
 /// The render options of the command line applied to the default
 /// configuration.
-pub fn render_config(args: &Args) -> Result<RenderConfig, CliError> {
+pub fn render_config(args: &RenderArgs) -> Result<RenderConfig, CliError> {
     let mut cfg = RenderConfig::default();
-    cfg.width = args.parsed("width", cfg.width)?;
-    cfg.height = args.parsed("height", cfg.height)?;
-    cfg.focal = args.parsed("focal", cfg.focal)?;
-    cfg.camera.distance = args.parsed("distance", cfg.camera.distance)?;
-    cfg.camera.height = args.parsed("camera-height", cfg.camera.height)?;
-    cfg.camera.yaw_deg = args.parsed("yaw", cfg.camera.yaw_deg)?;
-    cfg.camera.pitch_deg = args.parsed("pitch", cfg.camera.pitch_deg)?;
-    cfg.body.height_scale = args.parsed("body-scale", cfg.body.height_scale)?;
-    cfg.body.girth_scale = args.parsed("girth-scale", cfg.body.girth_scale)?;
-    cfg.seed = args.parsed("seed", cfg.seed)?;
-    cfg.frame_step = args.parsed("step", cfg.frame_step)?;
-    cfg.start_frame = args.parsed("start", cfg.start_frame)?;
-    if let Some(n) = args.value("frames") {
-        cfg.max_frames = Some(
-            n.parse()
-                .map_err(|_| CliError::Usage(format!("--frames: cannot parse {n:?}")))?,
-        );
+    cfg.width = args.width;
+    cfg.height = args.height;
+    cfg.focal = args.focal;
+    cfg.camera.distance = args.distance;
+    cfg.camera.height = args.camera_height;
+    cfg.camera.yaw_deg = args.yaw;
+    cfg.camera.pitch_deg = args.pitch;
+    cfg.body.height_scale = args.body_scale;
+    cfg.body.girth_scale = args.girth_scale;
+    cfg.seed = args.seed;
+    cfg.frame_step = args.step;
+    cfg.start_frame = args.start;
+    if args.frames.is_some() {
+        cfg.max_frames = args.frames;
     }
-    cfg.tpose_hold = args.parsed("hold", cfg.tpose_hold)?;
-    cfg.tpose_blend = args.parsed("blend", cfg.tpose_blend)?;
-    if let Some(w) = args.value("wall") {
-        cfg.wall = Some(
-            w.parse()
-                .map_err(|_| CliError::Usage(format!("--wall: cannot parse {w:?}")))?,
-        );
+    cfg.tpose_hold = args.hold;
+    cfg.tpose_blend = args.blend;
+    if args.wall.is_some() {
+        cfg.wall = args.wall;
     }
-    if args.flag("no-floor") {
+    if args.no_floor {
         cfg.floor = false;
     }
-    match args.value("truth") {
-        None => {}
-        Some("in-view") => cfg.truth = GroundTruth::InView,
-        Some("all") => cfg.truth = GroundTruth::All,
-        Some(other) => {
-            return Err(CliError::Usage(format!(
-                "--truth: expected in-view or all, got {other:?}"
-            )))
-        }
-    }
-    match args.value("noise") {
-        None => {}
-        Some("kinect") => cfg.noise = NoiseModel::kinect_v1(),
-        Some("none") => cfg.noise = NoiseModel::none(),
-        Some(other) => {
-            return Err(CliError::Usage(format!(
-                "--noise: expected kinect or none, got {other:?}"
-            )))
-        }
-    }
+    cfg.truth = match args.truth {
+        TruthArg::InView => GroundTruth::InView,
+        TruthArg::All => GroundTruth::All,
+    };
+    cfg.noise = match args.noise {
+        NoiseArg::Kinect => NoiseModel::kinect_v1(),
+        NoiseArg::None => NoiseModel::none(),
+    };
     Ok(cfg)
 }
 
 /// `posture render <file.bvh> --out <dir> [options]`.
-pub fn render_command(args: &Args) -> Result<(), CliError> {
-    args.only(&[
-        "out",
-        "width",
-        "height",
-        "focal",
-        "distance",
-        "camera-height",
-        "yaw",
-        "pitch",
-        "body-scale",
-        "girth-scale",
-        "noise",
-        "seed",
-        "step",
-        "start",
-        "frames",
-        "hold",
-        "blend",
-        "wall",
-        "no-floor",
-        "truth",
-    ])?;
-    let bvh_path = args.single_positional("BVH file")?;
-    let out = args
-        .value("out")
-        .ok_or_else(|| CliError::Usage("render needs --out <sequence-dir>".into()))?;
+pub fn render_command(args: &RenderArgs) -> Result<(), CliError> {
     let cfg = render_config(args)?;
-    let bvh = Bvh::load(Path::new(bvh_path))?;
-    let summary = render_sequence(&bvh, &cfg, Path::new(out))?;
+    let bvh = Bvh::load(&args.bvh)?;
+    let summary = render_sequence(&bvh, &cfg, &args.out)?;
     println!(
         "{}",
-        serde_json::json!({"frames": summary.frames, "out": out})
+        serde_json::json!({"frames": summary.frames, "out": args.out.to_string_lossy()})
     );
     Ok(())
 }

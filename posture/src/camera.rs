@@ -7,6 +7,9 @@ use glam::Vec3;
 
 use crate::Error;
 
+/// The largest image side [`Intrinsics::check_plausible`] accepts, pixels.
+pub const MAX_IMAGE_SIDE: u32 = 16_384;
+
 /// Pinhole intrinsics of a depth camera, as stored in `intrinsics.json`.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Intrinsics {
@@ -68,6 +71,58 @@ impl Intrinsics {
         Ok(())
     }
 
+    /// [`Intrinsics::validate`], and that the values are those of a real
+    /// depth camera, so that a typing mistake is caught where it was made
+    /// (naming the field) rather than as an empty cloud later:
+    /// - width and height at most [`MAX_IMAGE_SIDE`];
+    /// - `fx` and `fy` between 1/100 and 100 times the longer image side (a
+    ///   field of view of about 0.6 to 178 degrees);
+    /// - the principal point no farther than one image size outside the
+    ///   image (`-width <= cx <= 2 width`, likewise `cy`);
+    /// - `depth_scale` from 1e-6 to 1 metre per unit.
+    pub fn check_plausible(&self) -> Result<(), Error> {
+        self.validate()?;
+        let bad = |what: String| Err(Error::InvalidIntrinsics { reason: what });
+        if self.width > MAX_IMAGE_SIDE || self.height > MAX_IMAGE_SIDE {
+            return bad(format!(
+                "the image is {}x{}, more than {MAX_IMAGE_SIDE} pixels a side",
+                self.width, self.height
+            ));
+        }
+        let side = f64::from(self.width.max(self.height));
+        for (name, v) in [("fx", self.fx), ("fy", self.fy)] {
+            if !(side / 100.0..=side * 100.0).contains(&v) {
+                return bad(format!(
+                    "{name} = {v} px is not a focal length for a {}x{} image \
+                     (expected {} to {} px)",
+                    self.width,
+                    self.height,
+                    side / 100.0,
+                    side * 100.0
+                ));
+            }
+        }
+        for (name, v, size) in [("cx", self.cx, self.width), ("cy", self.cy, self.height)] {
+            let size = f64::from(size);
+            if !(-size..=2.0 * size).contains(&v) {
+                return bad(format!(
+                    "{name} = {v} px is far outside the {}x{} image (expected {} to {} px)",
+                    self.width,
+                    self.height,
+                    -size,
+                    2.0 * size
+                ));
+            }
+        }
+        if !(1e-6..=1.0).contains(&self.depth_scale) {
+            return bad(format!(
+                "depth_scale = {} m per unit is outside 1e-6 to 1 (0.001: millimetres)",
+                self.depth_scale
+            ));
+        }
+        Ok(())
+    }
+
     /// Back-projects pixel `(u, v)` with depth `z` metres into the camera
     /// frame: `x = (u - cx) z / fx`, `y = (v - cy) z / fy`.
     #[must_use]
@@ -123,6 +178,37 @@ mod tests {
         let (u, v) = k.project(p).unwrap();
         assert!((u - 445.71).abs() < 1e-3 && (v - (120.0 - 142.855)).abs() < 1e-3);
         assert!(k.project(Vec3::new(0.0, 0.0, -1.0)).is_none());
+    }
+
+    #[test]
+    fn implausible_intrinsics_name_the_field() {
+        let good = Intrinsics::centered(320, 240, 285.7);
+        assert!(good.check_plausible().is_ok());
+        for (k, field) in [
+            (Intrinsics { fx: 1e-300, ..good }, "fx"),
+            (Intrinsics { fy: 1e9, ..good }, "fy"),
+            (Intrinsics { cx: 1e12, ..good }, "cx"),
+            (Intrinsics { cy: -500.0, ..good }, "cy"),
+            (
+                Intrinsics {
+                    depth_scale: 10.0,
+                    ..good
+                },
+                "depth_scale",
+            ),
+            (
+                Intrinsics {
+                    width: 30_000,
+                    ..good
+                },
+                "30000x240",
+            ),
+        ] {
+            // each passes the basic checks and fails the plausible ones
+            assert!(k.validate().is_ok());
+            let e = k.check_plausible().unwrap_err().to_string();
+            assert!(e.contains(field), "{field}: {e}");
+        }
     }
 
     #[test]

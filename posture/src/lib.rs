@@ -22,7 +22,7 @@ mod skeleton;
 pub mod synth;
 pub mod tracker;
 
-pub use camera::Intrinsics;
+pub use camera::{Intrinsics, MAX_IMAGE_SIDE};
 pub use condition::{
     estimate_floor, estimate_floor_seeded, Classification, CloudSummary, FallConfirmation,
     FallDetector, FallEvent, FallParams, FallSource, FloorEstimate, FloorParams, Observation,
@@ -44,6 +44,10 @@ pub use sequence::{
     read_urfd_labels, urfd_intrinsics, write_depth_png, write_intrinsics, write_joints_csv,
     write_labels_csv, write_meta, ConvertOptions, ConvertSummary, RawFrame, Sequence, SequenceMeta,
     SequenceWriter, JOINTS_HEADER, LABELS_HEADER,
+};
+pub use sequence::{
+    push_joint_rows, push_label_row, read_depth_png_sized, FPS_RANGE, MAX_COORDINATE,
+    MAX_PNG_PIXELS, MAX_PNG_SIDE,
 };
 pub use skeleton::{JointSet, Skeleton};
 pub use synth::{

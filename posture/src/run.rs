@@ -74,13 +74,66 @@ pub fn quantile(values: &[f64], p: f64) -> f64 {
     v[idx]
 }
 
-/// Tracks every frame of a sequence, labels each frame's posture and
-/// detects falls. `progress(done, total)` is called after each frame.
-pub fn track_sequence(
+/// What [`track_sequence_with`] tells its caller as the run goes, frame by
+/// frame, so that outputs can be written as frames finish.
+pub trait RunSink {
+    /// Frame `index` was tracked and labelled in `ms` milliseconds (file
+    /// reading excluded).
+    fn frame(
+        &mut self,
+        index: usize,
+        out: &FrameOutput,
+        label: Label,
+        ms: f64,
+    ) -> Result<(), Error>;
+    /// Frame `index` could not be read (`error` says why) and is skipped.
+    fn skipped(&mut self, index: usize, error: &Error) -> Result<(), Error>;
+    /// A fall was detected.
+    fn fall(&mut self, event: &FallEvent) -> Result<(), Error>;
+    /// Asked before each frame: `true` stops the run there (Ctrl-C).
+    fn stop(&self) -> bool {
+        false
+    }
+}
+
+/// How a run of [`track_sequence_with`] ended.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunEnd {
+    /// Frames of the sequence.
+    pub total: usize,
+    /// Frames looked at (tracked or skipped): `total` unless interrupted.
+    pub done: usize,
+    /// Frames that could not be read, in order.
+    pub skipped: Vec<usize>,
+    /// The run was stopped by [`RunSink::stop`] before the last frame.
+    pub interrupted: bool,
+    /// The floor used (from `sequence.json` or estimated).
+    pub floor: Option<Plane>,
+}
+
+/// Whether a frame-reading error is the frame's own (skip it) rather than
+/// the run's.
+fn frame_is_bad(e: &Error) -> bool {
+    matches!(
+        e,
+        Error::Io { .. } | Error::Png { .. } | Error::FrameSize { .. } | Error::ImageSize { .. }
+    )
+}
+
+/// Tracks every frame of a sequence into `sink`: each frame is tracked,
+/// its posture labelled and falls detected, and the sink told at once.
+///
+/// A frame that cannot be read (missing, truncated, not a 16-bit PNG, the
+/// wrong size) is skipped: the sink hears of it, the fall detector sees a
+/// gap, and the run goes on. A sequence none of whose frames can be read is
+/// an [`Error::Format`] naming its folder (the last frame's error is in the
+/// message). [`RunSink::stop`] ends the run early; the fall in progress is
+/// still reported as at the end of a recording.
+pub fn track_sequence_with(
     seq: &Sequence,
     params: &RunParams,
-    mut progress: impl FnMut(usize, usize),
-) -> Result<TrackedSequence, Error> {
+    sink: &mut impl RunSink,
+) -> Result<RunEnd, Error> {
     let mut pipeline = Pipeline::for_sequence(seq, params.pipeline.clone())?;
     params.rules.validate()?;
     let fps = seq
@@ -94,16 +147,34 @@ pub fn track_sequence(
     })?;
     let floor = pipeline.floor();
     let n = seq.frame_count();
-    let mut frames = Vec::with_capacity(n);
-    let mut frame_ms = Vec::with_capacity(n);
-    let mut labels = Vec::with_capacity(n);
-    let mut falls = Vec::new();
+    let mut end = RunEnd {
+        total: n,
+        done: 0,
+        skipped: Vec::new(),
+        interrupted: false,
+        floor,
+    };
+    let mut last_error = None;
     for i in 0..n {
-        let depth = seq.read_frame(i)?;
+        if sink.stop() {
+            end.interrupted = true;
+            break;
+        }
+        end.done = i + 1;
+        let depth = match seq.read_frame(i) {
+            Ok(d) => d,
+            Err(e) if frame_is_bad(&e) => {
+                sink.skipped(i, &e)?;
+                end.skipped.push(i);
+                last_error = Some(e);
+                continue;
+            }
+            Err(e) => return Err(e),
+        };
         let t = Instant::now();
         let out = pipeline.process(&depth)?;
-        let tracked = out.skeleton.filter(|_| out.status.is_tracked());
-        let label = match (tracked.as_ref(), floor.as_ref()) {
+        let tracked = out.skeleton.as_ref().filter(|_| out.status.is_tracked());
+        let label = match (tracked, floor.as_ref()) {
             (Some(s), Some(f)) => params.rules.classify(s, f).label,
             _ => Label::Other,
         };
@@ -115,30 +186,98 @@ pub fn track_sequence(
                 _ => None,
             };
             let obs = Observation {
-                skeleton: tracked,
+                skeleton: tracked.copied(),
                 cloud,
                 floor,
             };
             if let Some(ev) = detector.update(i, &obs) {
-                falls.push(ev);
+                sink.fall(&ev)?;
             }
         }
-        frame_ms.push(t.elapsed().as_secs_f64() * 1e3);
-        frames.push(out);
-        labels.push(label);
-        progress(i + 1, n);
+        let ms = t.elapsed().as_secs_f64() * 1e3;
+        sink.frame(i, &out, label, ms)?;
+    }
+    if end.done > 0 && end.skipped.len() == end.done && !end.interrupted {
+        let reason = last_error.map_or_else(String::new, |e| format!(" (last: {e})"));
+        return Err(Error::Format {
+            path: seq.dir().to_path_buf(),
+            reason: format!("none of the sequence's {n} frames could be read{reason}"),
+        });
     }
     // A fall still under way when the recording ends is reported too.
     if let Some(ev) = detector.finish() {
-        falls.push(ev);
+        sink.fall(&ev)?;
     }
-    Ok(TrackedSequence {
-        frames,
-        frame_ms,
-        labels,
-        falls,
-        floor,
-    })
+    Ok(end)
+}
+
+/// Collects a whole run in memory ([`track_sequence`]).
+struct Collect<F> {
+    tracked: TrackedSequence,
+    progress: F,
+    total: usize,
+}
+
+impl<F: FnMut(usize, usize)> RunSink for Collect<F> {
+    fn frame(&mut self, i: usize, out: &FrameOutput, label: Label, ms: f64) -> Result<(), Error> {
+        self.tracked.frame_ms.push(ms);
+        self.tracked.frames.push(out.clone());
+        self.tracked.labels.push(label);
+        (self.progress)(i + 1, self.total);
+        Ok(())
+    }
+
+    fn skipped(&mut self, _: usize, error: &Error) -> Result<(), Error> {
+        // the in-memory result is indexed by frame: no gaps
+        Err(clone_error(error))
+    }
+
+    fn fall(&mut self, event: &FallEvent) -> Result<(), Error> {
+        self.tracked.falls.push(*event);
+        Ok(())
+    }
+}
+
+/// The frame-reading errors again (they hold an `io::Error`, which is not
+/// `Clone`).
+fn clone_error(e: &Error) -> Error {
+    match e {
+        Error::Io { path, source } => Error::Io {
+            path: path.clone(),
+            source: std::io::Error::new(source.kind(), source.to_string()),
+        },
+        other => Error::Format {
+            path: std::path::PathBuf::new(),
+            reason: other.to_string(),
+        },
+    }
+}
+
+/// Tracks every frame of a sequence, labels each frame's posture and
+/// detects falls, keeping everything in memory. `progress(done, total)` is
+/// called after each frame. The first frame that cannot be read ends the
+/// run with its error (the result is indexed by frame); see
+/// [`track_sequence_with`] to skip such frames and write as the run goes.
+pub fn track_sequence(
+    seq: &Sequence,
+    params: &RunParams,
+    progress: impl FnMut(usize, usize),
+) -> Result<TrackedSequence, Error> {
+    let n = seq.frame_count();
+    let mut sink = Collect {
+        tracked: TrackedSequence {
+            frames: Vec::with_capacity(n),
+            frame_ms: Vec::with_capacity(n),
+            labels: Vec::with_capacity(n),
+            falls: Vec::new(),
+            floor: None,
+        },
+        progress,
+        total: n,
+    };
+    let end = track_sequence_with(seq, params, &mut sink)?;
+    sink.tracked.floor = end.floor;
+    Ok(sink.tracked)
 }
 
 /// Scores a tracked sequence against the folder's ground truth, from frame

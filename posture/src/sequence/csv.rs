@@ -5,7 +5,8 @@
 //! the meaning and lenient where it cannot: fields are trimmed, `\r\n` line
 //! ends and a UTF-8 byte-order mark are accepted, blank lines are skipped;
 //! a wrong header, a wrong column count, an unknown joint or label, a
-//! non-numeric or non-finite coordinate and a duplicate row are errors
+//! non-numeric, non-finite or implausible (beyond [`MAX_COORDINATE`])
+//! coordinate and a duplicate row are errors
 //! naming the file and the 1-based line.
 
 use std::collections::{BTreeMap, HashMap};
@@ -17,6 +18,11 @@ use dh_skeleton::Joint;
 use glam::Vec3;
 
 use crate::{Error, JointSet, Label};
+
+/// The largest coordinate a `joints.csv` may hold, metres: farther than any
+/// depth camera sees, and small enough that distances between joints stay
+/// finite in `f32` (a coordinate of 1e30 would drop out of MPJPE unseen).
+pub const MAX_COORDINATE: f32 = 1000.0;
 
 /// The header of `joints.csv`.
 pub const JOINTS_HEADER: &str = "frame,joint,x,y,z";
@@ -116,6 +122,13 @@ fn parse_coord(path: &Path, line: usize, name: &str, s: &str) -> Result<f32, Err
     if !v.is_finite() {
         return Err(csv_error(path, line, format!("{name} {s:?} is not finite")));
     }
+    if v.abs() > MAX_COORDINATE {
+        return Err(csv_error(
+            path,
+            line,
+            format!("{name} {s:?} is not a position in metres (more than {MAX_COORDINATE} m from the camera)"),
+        ));
+    }
     Ok(v)
 }
 
@@ -186,19 +199,31 @@ pub fn write_joints_csv(path: &Path, rows: &[(usize, JointSet)]) -> Result<(), E
                 reason: format!("frame {frame} is given twice"),
             });
         }
-        for j in Joint::ALL {
-            if let Some(p) = set.get(j) {
-                if !p.is_finite() {
-                    return Err(Error::NonFinite {
-                        what: format!("joint {j} of frame {frame}"),
-                    });
-                }
-                // Writing to a String cannot fail.
-                let _ = writeln!(text, "{frame},{j},{},{},{}", p.x, p.y, p.z);
-            }
-        }
+        push_joint_rows(&mut text, *frame, set)?;
     }
     fs::write(path, text).map_err(|e| Error::io(path, e))
+}
+
+/// Appends the `joints.csv` rows of one frame to `text`: one row per present
+/// joint, in [`Joint::ALL`] order, coordinates in the shortest form that
+/// reads back to the same `f32` (the rows [`write_joints_csv`] writes). A
+/// non-finite coordinate is an [`Error::NonFinite`] and leaves `text` as it was.
+pub fn push_joint_rows(text: &mut String, frame: usize, set: &JointSet) -> Result<(), Error> {
+    if let Some(j) = Joint::ALL
+        .into_iter()
+        .find(|&j| set.get(j).is_some_and(|p| !p.is_finite()))
+    {
+        return Err(Error::NonFinite {
+            what: format!("joint {j} of frame {frame}"),
+        });
+    }
+    for j in Joint::ALL {
+        if let Some(p) = set.get(j) {
+            // Writing to a String cannot fail.
+            let _ = writeln!(text, "{frame},{j},{},{},{}", p.x, p.y, p.z);
+        }
+    }
+    Ok(())
 }
 
 /// A parsed `labels.csv` row with its line number.
@@ -255,7 +280,14 @@ pub fn write_labels_csv(path: &Path, rows: &[(usize, Label)]) -> Result<(), Erro
                 reason: format!("frame {frame} is given twice"),
             });
         }
-        let _ = writeln!(text, "{frame},{label}");
+        push_label_row(&mut text, *frame, *label);
     }
     fs::write(path, text).map_err(|e| Error::io(path, e))
+}
+
+/// Appends the `labels.csv` row of one frame to `text` (the row
+/// [`write_labels_csv`] writes).
+pub fn push_label_row(text: &mut String, frame: usize, label: Label) {
+    // Writing to a String cannot fail.
+    let _ = writeln!(text, "{frame},{label}");
 }

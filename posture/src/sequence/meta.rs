@@ -7,6 +7,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::{Error, Intrinsics, Plane};
 
+/// The frame rates `sequence.json` may give: a frame every 10 s to 1000
+/// frames a second.
+pub const FPS_RANGE: std::ops::RangeInclusive<f64> = 0.1..=1000.0;
+
 /// The optional `sequence.json` of a sequence folder: frame rate, floor plane
 /// and provenance. Every field may be missing; unknown fields are ignored.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -25,18 +29,40 @@ pub struct SequenceMeta {
 }
 
 impl SequenceMeta {
-    /// Checks that `fps`, when given, is finite and positive and that the
+    /// Checks that `fps`, when given, is in [`FPS_RANGE`] and that the
     /// floor, when given, is finite with a non-zero normal.
     pub fn validate(&self) -> Result<(), Error> {
         if let Some(fps) = self.fps {
-            if !fps.is_finite() || fps <= 0.0 {
+            if !FPS_RANGE.contains(&fps) {
                 return Err(Error::InvalidParameter {
                     name: "fps",
-                    reason: format!("must be finite and positive, got {fps}"),
+                    reason: format!(
+                        "must be {} to {} frames per second, got {fps}",
+                        FPS_RANGE.start(),
+                        FPS_RANGE.end()
+                    ),
                 });
             }
         }
         self.floor_plane().map(|_| ())
+    }
+
+    /// Turns a floor whose normal points away from the camera (`d < 0` in
+    /// `a x + b y + c z + d = 0`: the camera would be under the floor) into
+    /// the same plane with its normal pointing up, all four coefficients
+    /// negated. Returns whether it did. The format asks for the normal
+    /// pointing up; the other sign is the same plane written the other way
+    /// round, and taken as it stands it makes every frame's posture "other".
+    pub fn orient_floor_up(&mut self) -> bool {
+        match self.floor.as_mut() {
+            Some(f) if f[3] < 0.0 => {
+                for c in f.iter_mut() {
+                    *c = -*c;
+                }
+                true
+            }
+            _ => false,
+        }
     }
 
     /// The floor as a [`Plane`], when given.
@@ -52,15 +78,22 @@ fn json_error(path: &Path, e: &serde_json::Error) -> Error {
     }
 }
 
+/// Reads a JSON file as text, without the UTF-8 byte-order mark some
+/// editors write (the CSV readers accept one too).
 fn read_text(path: &Path) -> Result<String, Error> {
-    fs::read_to_string(path).map_err(|e| Error::io(path, e))
+    let text = fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    Ok(match text.strip_prefix('\u{feff}') {
+        Some(rest) => rest.to_owned(),
+        None => text,
+    })
 }
 
-/// Reads and validates an `intrinsics.json` (all seven fields required).
+/// Reads and validates an `intrinsics.json` (all seven fields required,
+/// valid and plausible: see [`Intrinsics::check_plausible`]).
 pub fn read_intrinsics(path: &Path) -> Result<Intrinsics, Error> {
     let text = read_text(path)?;
     let k: Intrinsics = serde_json::from_str(&text).map_err(|e| json_error(path, &e))?;
-    k.validate().map_err(|e| Error::Format {
+    k.check_plausible().map_err(|e| Error::Format {
         path: path.to_path_buf(),
         reason: e.to_string(),
     })?;

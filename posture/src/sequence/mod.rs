@@ -47,10 +47,12 @@ pub use convert::{
     read_urfd_labels, urfd_intrinsics, ConvertOptions, ConvertSummary, RawFrame,
 };
 pub use csv::{
-    read_joints_csv, read_labels_csv, write_joints_csv, write_labels_csv, JOINTS_HEADER,
-    LABELS_HEADER,
+    push_joint_rows, push_label_row, read_joints_csv, read_labels_csv, write_joints_csv,
+    write_labels_csv, JOINTS_HEADER, LABELS_HEADER, MAX_COORDINATE,
 };
-pub use meta::{read_intrinsics, read_meta, write_intrinsics, write_meta, SequenceMeta};
-pub use png_io::{read_depth_png, write_depth_png};
+pub use meta::{read_intrinsics, read_meta, write_intrinsics, write_meta, SequenceMeta, FPS_RANGE};
+pub use png_io::{
+    read_depth_png, read_depth_png_sized, write_depth_png, MAX_PNG_PIXELS, MAX_PNG_SIDE,
+};
 pub use reader::{frame_file_name, Sequence};
 pub use writer::SequenceWriter;

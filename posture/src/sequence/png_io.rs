@@ -14,22 +14,60 @@ fn png_error(path: &Path, reason: impl Into<String>) -> Error {
     }
 }
 
-/// Reads a depth frame: a 16-bit greyscale PNG (0 = no reading), any size.
+/// The largest image side [`read_depth_png`] decodes, pixels.
+pub const MAX_PNG_SIDE: u32 = 16_384;
+/// The most pixels [`read_depth_png`] decodes (an 8192x8192 frame, 128 MiB).
+pub const MAX_PNG_PIXELS: u64 = 8192 * 8192;
+
+/// Reads a depth frame: a 16-bit greyscale PNG (0 = no reading), any size up
+/// to [`MAX_PNG_SIDE`] a side and [`MAX_PNG_PIXELS`] in all.
 ///
 /// Any other kind of PNG (8-bit, RGB, palette, with an alpha channel) is an
 /// [`Error::Png`] naming the file and what it holds; a missing or unreadable
 /// file is an [`Error::Io`]. Interlaced files are accepted; of an animated PNG
-/// only the default image is read.
+/// only the default image is read. The size is read from the header and
+/// checked before any pixel buffer is allocated.
 pub fn read_depth_png(path: &Path) -> Result<DepthImage, Error> {
+    read_depth_png_sized(path, None)
+}
+
+/// [`read_depth_png`] for an image that must be `expected` = (width, height):
+/// a header giving another size is an [`Error::FrameSize`], found before
+/// anything is decoded (a header claiming 30000x30000 costs nothing).
+pub fn read_depth_png_sized(
+    path: &Path,
+    expected: Option<(u32, u32)>,
+) -> Result<DepthImage, Error> {
     let file = File::open(path).map_err(|e| Error::io(path, e))?;
     let decoder = png::Decoder::new(BufReader::new(file));
     let mut reader = decoder
         .read_info()
         .map_err(|e| png_error(path, e.to_string()))?;
-    let (color, depth) = {
+    let (color, depth, width, height) = {
         let info = reader.info();
-        (info.color_type, info.bit_depth)
+        (info.color_type, info.bit_depth, info.width, info.height)
     };
+    if let Some((ew, eh)) = expected.filter(|&e| e != (width, height)) {
+        return Err(Error::FrameSize {
+            path: path.to_path_buf(),
+            width,
+            height,
+            expected_width: ew,
+            expected_height: eh,
+        });
+    }
+    if width > MAX_PNG_SIDE
+        || height > MAX_PNG_SIDE
+        || u64::from(width) * u64::from(height) > MAX_PNG_PIXELS
+    {
+        return Err(png_error(
+            path,
+            format!(
+                "{width}x{height} is larger than a depth frame can be \
+                 ({MAX_PNG_SIDE} a side, {MAX_PNG_PIXELS} pixels at most)"
+            ),
+        ));
+    }
     if color != png::ColorType::Grayscale || depth != png::BitDepth::Sixteen {
         return Err(png_error(
             path,
@@ -49,10 +87,14 @@ pub fn read_depth_png(path: &Path) -> Result<DepthImage, Error> {
     let (width, height) = (frame.width, frame.height);
     let bytes = &buf[..frame.buffer_size()];
     let row_bytes = frame.line_size;
+    let row_used = width as usize * 2;
+    if row_bytes < row_used {
+        return Err(png_error(path, "truncated image data"));
+    }
     let mut data = Vec::with_capacity(width as usize * height as usize);
     for row in bytes.chunks_exact(row_bytes).take(height as usize) {
         data.extend(
-            row[..width as usize * 2]
+            row[..row_used]
                 .chunks_exact(2)
                 .map(|b| u16::from_be_bytes([b[0], b[1]])),
         );

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use super::csv::{csv_error, joint_rows, label_rows};
 use super::meta::{read_intrinsics, read_meta, SequenceMeta};
-use super::png_io::read_depth_png;
+use super::png_io::read_depth_png_sized;
 use crate::{DepthImage, Error, Intrinsics, JointSet, Label};
 
 /// File names of the format.
@@ -104,7 +104,12 @@ pub(crate) fn count_frames(depth_dir: &Path) -> Result<usize, Error> {
 ///   [`Error::Csv`] naming the line, as is a duplicate (frame, joint) row of
 ///   `joints.csv` or a duplicate frame of `labels.csv`;
 /// - `sequence.json` fields may be missing or `null`; unknown fields are
-///   ignored; `fps` must be positive and `floor` have a non-zero normal.
+///   ignored; `fps` must be in [`FPS_RANGE`](crate::FPS_RANGE) and
+///   `floor` have a non-zero normal; a floor whose normal points down is
+///   turned up, with a [`Sequence::warnings`] line;
+/// - `intrinsics.json` must be plausible
+///   ([`Intrinsics::check_plausible`]); a UTF-8 byte-order mark is
+///   accepted in it as in the CSV files.
 #[derive(Debug, Clone)]
 pub struct Sequence {
     dir: PathBuf,
@@ -114,21 +119,13 @@ pub struct Sequence {
     background: Option<DepthImage>,
     ground_truth: Option<Vec<JointSet>>,
     labels: Option<Vec<Option<Label>>>,
+    warnings: Vec<String>,
 }
 
-/// Reads a PNG and checks its size against the intrinsics.
+/// Reads a PNG and checks its size against the intrinsics (from the header,
+/// before decoding).
 pub(crate) fn read_sized(path: &Path, k: &Intrinsics) -> Result<DepthImage, Error> {
-    let img = read_depth_png(path)?;
-    if img.width() != k.width || img.height() != k.height {
-        return Err(Error::FrameSize {
-            path: path.to_path_buf(),
-            width: img.width(),
-            height: img.height(),
-            expected_width: k.width,
-            expected_height: k.height,
-        });
-    }
-    Ok(img)
+    read_depth_png_sized(path, Some((k.width, k.height)))
 }
 
 fn beyond(path: &Path, line: usize, frame: usize, count: usize) -> Error {
@@ -154,11 +151,19 @@ impl Sequence {
         let intrinsics = read_intrinsics(&dir.join(INTRINSICS))?;
         let frame_count = count_frames(&dir.join(DEPTH_DIR))?;
         let meta_path = dir.join(META);
-        let meta = if meta_path.exists() {
+        let mut meta = if meta_path.exists() {
             read_meta(&meta_path)?
         } else {
             SequenceMeta::default()
         };
+        let mut warnings = Vec::new();
+        if meta.orient_floor_up() {
+            warnings.push(format!(
+                "{}: the floor's normal points down (away from the camera); \
+                 taken as the same plane with its normal pointing up",
+                meta_path.display()
+            ));
+        }
         let bg_path = dir.join(BACKGROUND);
         let background = if bg_path.exists() {
             Some(read_sized(&bg_path, &intrinsics)?)
@@ -202,7 +207,16 @@ impl Sequence {
             background,
             ground_truth,
             labels,
+            warnings,
         })
+    }
+
+    /// What [`Sequence::open`] corrected and a user should hear about, one
+    /// sentence each naming the file (for now: a floor written with its
+    /// normal pointing down, which is turned up).
+    #[must_use]
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
     }
 
     /// The folder.
