@@ -197,6 +197,7 @@ fn run_fields(end: &RunEnd) -> serde_json::Value {
         "skipped_frames": end.skipped,
         "interrupted": end.interrupted,
         "frames_done": end.done,
+        "frames_total": end.total,
     })
 }
 
@@ -221,8 +222,8 @@ fn fall_onsets(falls: &[FallEvent]) -> Vec<usize> {
 /// `posture track`.
 pub fn track(args: &TrackArgs, quiet: bool) -> Result<Outcome, CliError> {
     let params = run_params(&args.run)?;
-    check_out_dir(&args.out, &args.sequence, args.force)?;
     let seq = Sequence::open(&args.sequence)?;
+    check_out_dir(&args.out, &args.sequence, args.force)?;
     let (rec, end) = run_tool(&seq, &params, Some(&args.out), quiet, 0)?;
     let mut line = serde_json::json!({
         "frames": rec.labels.len(),
@@ -336,15 +337,15 @@ fn condition_fields(
 /// `posture evaluate`.
 pub fn evaluate(args: &EvaluateArgs, quiet: bool) -> Result<Outcome, CliError> {
     let params = run_params(&args.run)?;
-    if let Some(out) = &args.out {
-        check_out_dir(out, &args.sequence, args.force)?;
-    }
     let seq = Sequence::open(&args.sequence)?;
     if seq.ground_truth().is_none() && seq.labels().is_none() {
         return Err(CliError::Usage(format!(
             "{}: no joints.csv or labels.csv to evaluate against",
             args.sequence.display()
         )));
+    }
+    if let Some(out) = &args.out {
+        check_out_dir(out, &args.sequence, args.force)?;
     }
     let (rec, end) = run_tool(&seq, &params, args.out.as_deref(), quiet, args.skip)?;
     let acc = rec.accuracy.clone().unwrap_or_default();
