@@ -22,7 +22,7 @@ use crate::{Error, JointSet, Label};
 /// The largest coordinate a `joints.csv` may hold, metres: farther than any
 /// depth camera sees, and small enough that distances between joints stay
 /// finite in `f32` (a coordinate of 1e30 would drop out of MPJPE unseen).
-pub const MAX_COORDINATE: f32 = 1000.0;
+pub const MAX_COORDINATE: f32 = 100_000.0;
 
 /// The header of `joints.csv`.
 pub const JOINTS_HEADER: &str = "frame,joint,x,y,z";

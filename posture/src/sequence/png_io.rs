@@ -2,7 +2,7 @@
 //! (image-rs), the reference pure-Rust PNG codec.
 
 use std::fs::File;
-use std::io::{BufReader, BufWriter};
+use std::io::{BufReader, BufWriter, Read, Seek, SeekFrom};
 use std::path::Path;
 
 use crate::{DepthImage, Error};
@@ -39,7 +39,11 @@ pub fn read_depth_png_sized(
     expected: Option<(u32, u32)>,
 ) -> Result<DepthImage, Error> {
     let file = File::open(path).map_err(|e| Error::io(path, e))?;
-    let decoder = png::Decoder::new(BufReader::new(file));
+    let mut file = BufReader::new(file);
+    if let Some((width, height)) = header_size(path, &mut file)? {
+        check_size(path, width, height, expected)?;
+    }
+    let decoder = png::Decoder::new(file);
     let mut reader = decoder
         .read_info()
         .map_err(|e| png_error(path, e.to_string()))?;
@@ -47,27 +51,7 @@ pub fn read_depth_png_sized(
         let info = reader.info();
         (info.color_type, info.bit_depth, info.width, info.height)
     };
-    if let Some((ew, eh)) = expected.filter(|&e| e != (width, height)) {
-        return Err(Error::FrameSize {
-            path: path.to_path_buf(),
-            width,
-            height,
-            expected_width: ew,
-            expected_height: eh,
-        });
-    }
-    if width > MAX_PNG_SIDE
-        || height > MAX_PNG_SIDE
-        || u64::from(width) * u64::from(height) > MAX_PNG_PIXELS
-    {
-        return Err(png_error(
-            path,
-            format!(
-                "{width}x{height} is larger than a depth frame can be \
-                 ({MAX_PNG_SIDE} a side, {MAX_PNG_PIXELS} pixels at most)"
-            ),
-        ));
-    }
+    check_size(path, width, height, expected)?;
     if color != png::ColorType::Grayscale || depth != png::BitDepth::Sixteen {
         return Err(png_error(
             path,
@@ -100,6 +84,62 @@ pub fn read_depth_png_sized(
         );
     }
     DepthImage::new(width, height, data).map_err(|_| png_error(path, "truncated image data"))
+}
+
+/// The size in the IHDR chunk that opens every PNG, read from the first 24
+/// bytes without decoding anything (`None` when they are not a PNG
+/// signature and an IHDR: the decoder then says what is wrong). The reader
+/// is left at the start of the file.
+fn header_size(path: &Path, file: &mut BufReader<File>) -> Result<Option<(u32, u32)>, Error> {
+    const SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n'];
+    let mut head = [0u8; 24];
+    let mut got = 0;
+    while got < head.len() {
+        match file.read(&mut head[got..]) {
+            Ok(0) => break,
+            Ok(n) => got += n,
+            Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+            Err(e) => return Err(Error::io(path, e)),
+        }
+    }
+    file.seek(SeekFrom::Start(0))
+        .map_err(|e| Error::io(path, e))?;
+    if got < head.len() || head[..8] != SIGNATURE || &head[12..16] != b"IHDR" {
+        return Ok(None);
+    }
+    let word = |at: usize| u32::from_be_bytes([head[at], head[at + 1], head[at + 2], head[at + 3]]);
+    Ok(Some((word(16), word(20))))
+}
+
+/// Checks an image size against the expected one and the limits.
+fn check_size(
+    path: &Path,
+    width: u32,
+    height: u32,
+    expected: Option<(u32, u32)>,
+) -> Result<(), Error> {
+    if let Some((ew, eh)) = expected.filter(|&e| e != (width, height)) {
+        return Err(Error::FrameSize {
+            path: path.to_path_buf(),
+            width,
+            height,
+            expected_width: ew,
+            expected_height: eh,
+        });
+    }
+    if width > MAX_PNG_SIDE
+        || height > MAX_PNG_SIDE
+        || u64::from(width) * u64::from(height) > MAX_PNG_PIXELS
+    {
+        return Err(png_error(
+            path,
+            format!(
+                "{width}x{height} is larger than a depth frame can be \
+                 ({MAX_PNG_SIDE} a side, {MAX_PNG_PIXELS} pixels at most)"
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// Writes a depth frame as a 16-bit greyscale PNG (fast DEFLATE setting:
