@@ -46,9 +46,20 @@ struct Run {
     stats: Vec<(usize, f32, f32, Option<f32>)>,
 }
 
+/// Draws the GNG / GNG-U2 comparison figure.
+#[derive(Debug, clap::Parser)]
+struct Cli {
+    #[command(flatten)]
+    out: figures::OutArg,
+    /// Use the rendered clip even when UR Fall's frames are there.
+    #[arg(long)]
+    rendered: bool,
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let out = figures::out_dir();
-    let rendered = std::env::args().any(|a| a == "--rendered");
+    let cli = <Cli as clap::Parser>::parse();
+    let out = cli.out.out;
+    let rendered = cli.rendered;
     let ur = if rendered {
         None
     } else {

@@ -53,7 +53,8 @@ struct Point {
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let out = figures::out_dir();
+    let cli = <Cli as clap::Parser>::parse();
+    let out = cli.out.out.clone();
     let clip = Clip::rendered(
         &figures::bundled_clip()?,
         &figures::walk_config(),
@@ -61,7 +62,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "rendered CMU 02_01 walk, camera 4.5 m, yaw -30",
     )?;
     let truth = clip.truth.clone().unwrap_or_default();
-    let seeds = seeds_arg();
+    let seeds = cli.seeds;
     let mut points = Vec::new();
     for &iterations in &ITERATIONS {
         for &particles in &PARTICLES {
@@ -332,15 +333,14 @@ fn thread_cpu_ns() -> Option<u64> {
     s.split_whitespace().next()?.parse().ok()
 }
 
-/// `--seeds N` (default 2): tracker seeds per setting.
-fn seeds_arg() -> usize {
-    let args: Vec<String> = std::env::args().collect();
-    args.iter()
-        .position(|a| a == "--seeds")
-        .and_then(|i| args.get(i + 1))
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(2)
-        .max(1)
+/// Draws the particles-and-iterations figure.
+#[derive(Debug, clap::Parser)]
+struct Cli {
+    #[command(flatten)]
+    out: figures::OutArg,
+    /// Tracker seeds per setting.
+    #[arg(long, default_value_t = 2, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=64))]
+    seeds: usize,
 }
 
 /// The measurements as a markdown table.

@@ -23,8 +23,21 @@ use dh_skeleton::nalgebra::Matrix4;
 use dh_skeleton::{HumanModel, Joint, ResolvedFrame, RootPose};
 use serde_json::{json, Map, Value};
 
-const USAGE: &str = "usage: fk --angles q1,...,q20 --lengths l1,...,l8 [--root tx,ty,tz,rx,ry,rz]
-  angles in radians, lengths in metres, root rotation R = Rz(rz) Ry(ry) Rx(rx)";
+/// Forward kinematics of the human model, printed as one JSON object.
+#[derive(Debug, clap::Parser)]
+#[command(name = "fk")]
+struct Cli {
+    /// The 20 joint angles q1,...,q20, radians, comma-separated.
+    #[arg(long, allow_hyphen_values = true)]
+    angles: String,
+    /// The 8 link lengths l1,...,l8, metres, comma-separated.
+    #[arg(long, allow_hyphen_values = true)]
+    lengths: String,
+    /// The root pose tx,ty,tz,rx,ry,rz (metres, radians; R = Rz(rz) Ry(ry)
+    /// Rx(rx)) [default: identity].
+    #[arg(long, allow_hyphen_values = true)]
+    root: Option<String>,
+}
 
 /// The parsed command line.
 struct Args {
@@ -55,38 +68,21 @@ fn parse_list(flag: &str, text: &str, n: usize) -> Result<Vec<f64>, String> {
     Ok(values)
 }
 
-fn parse_args(args: &[String]) -> Result<Option<Args>, String> {
-    let (mut angles, mut lengths, mut root) = (None, None, None);
-    let mut it = args.iter();
-    while let Some(flag) = it.next() {
-        let slot = match flag.as_str() {
-            "-h" | "--help" => return Ok(None),
-            "--angles" => &mut angles,
-            "--lengths" => &mut lengths,
-            "--root" => &mut root,
-            other => return Err(format!("unknown argument {other:?}")),
-        };
-        let value = it.next().ok_or_else(|| format!("{flag} needs a value"))?;
-        if slot.replace(value.clone()).is_some() {
-            return Err(format!("{flag} given twice"));
-        }
-    }
-    let angles = angles.ok_or("--angles is required")?;
-    let lengths = lengths.ok_or("--lengths is required")?;
-    let angles = parse_list("--angles", &angles, HumanModel::N_ANGLES)?;
-    let lengths = parse_list("--lengths", &lengths, HumanModel::N_LENGTHS)?;
-    let root = match root {
+fn parse_args(cli: &Cli) -> Result<Args, String> {
+    let angles = parse_list("--angles", &cli.angles, HumanModel::N_ANGLES)?;
+    let lengths = parse_list("--lengths", &cli.lengths, HumanModel::N_LENGTHS)?;
+    let root = match &cli.root {
         None => RootPose::IDENTITY,
         Some(text) => {
-            let p = parse_list("--root", &text, 6)?;
+            let p = parse_list("--root", text, 6)?;
             RootPose::from_array([p[0], p[1], p[2], p[3], p[4], p[5]])
         }
     };
-    Ok(Some(Args {
+    Ok(Args {
         angles,
         lengths,
         root,
-    }))
+    })
 }
 
 fn rows(m: &Matrix4<f64>) -> Value {
@@ -131,15 +127,11 @@ fn run(args: &Args) -> Result<Value, String> {
 }
 
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let parsed = match parse_args(&args) {
-        Ok(Some(a)) => a,
-        Ok(None) => {
-            println!("{USAGE}");
-            return;
-        }
+    let cli = <Cli as clap::Parser>::parse();
+    let parsed = match parse_args(&cli) {
+        Ok(a) => a,
         Err(msg) => {
-            eprintln!("fk: {msg}\n{USAGE}");
+            eprintln!("fk: {msg}");
             std::process::exit(2);
         }
     };

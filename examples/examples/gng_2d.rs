@@ -27,10 +27,16 @@ fn shape(n: usize, rng: &mut impl Rng) -> Vec<[f32; 2]> {
     out
 }
 
+/// Trains a GNG on a 2-D shape and draws it.
+#[derive(Debug, clap::Parser)]
+struct Cli {
+    /// The picture to write.
+    #[arg(default_value = "gng_2d.png")]
+    picture: std::path::PathBuf,
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let path = std::env::args()
-        .nth(1)
-        .unwrap_or_else(|| "gng_2d.png".to_owned());
+    let path = <Cli as clap::Parser>::parse().picture;
     let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(2025);
     let points = shape(6000, &mut rng);
 
@@ -78,6 +84,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .map(|n| Circle::new((n.position[0], n.position[1]), 5, RED.filled())),
     )?;
     root.present()?;
-    println!("wrote {path}");
+    println!("wrote {}", path.display());
     Ok(())
 }

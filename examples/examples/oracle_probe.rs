@@ -103,32 +103,32 @@ struct Sums {
     gap: [f64; N_ANGLES + N_ROOT],
 }
 
+/// Compares the tracked pose's cost with the cost near the truth.
+#[derive(Debug, clap::Parser)]
+#[command(name = "oracle_probe")]
+struct Cli {
+    /// The sequence folder (with a joints.csv).
+    #[arg(value_name = "SEQUENCE_DIR")]
+    sequence: std::path::PathBuf,
+    /// Frames at the start left out.
+    #[arg(long, default_value_t = 30)]
+    skip: usize,
+    /// Seed of the tracker.
+    #[arg(long)]
+    seed: Option<u64>,
+    /// One line per frame on stderr.
+    #[arg(long)]
+    verbose: bool,
+}
+
 fn run() -> Result<(), String> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    if args.is_empty() || args.iter().any(|a| a == "-h" || a == "--help") {
-        println!("usage: oracle_probe <sequence-dir> [--skip N] [--seed N] [--verbose]");
-        return Ok(());
-    }
+    let cli = <Cli as clap::Parser>::parse();
     let mut params = PipelineParams::default();
-    let (mut skip, mut verbose, mut dir) = (30usize, false, None);
-    let mut it = args.iter();
-    while let Some(a) = it.next() {
-        match a.as_str() {
-            "--verbose" => verbose = true,
-            "--skip" | "--seed" => {
-                let v = it.next().ok_or(format!("{a} needs a value"))?;
-                let n: u64 = v.parse().map_err(|e| format!("{a} {v}: {e}"))?;
-                if a == "--skip" {
-                    skip = n as usize;
-                } else {
-                    params.tracker.seed = n;
-                }
-            }
-            _ if dir.is_none() => dir = Some(a.clone()),
-            _ => return Err(format!("unexpected argument {a:?}")),
-        }
+    if let Some(seed) = cli.seed {
+        params.tracker.seed = seed;
     }
-    let dir = dir.ok_or("no sequence folder given")?;
+    let (skip, verbose) = (cli.skip, cli.verbose);
+    let dir = cli.sequence.display().to_string();
     let seq = Sequence::open(Path::new(&dir)).map_err(|e| e.to_string())?;
     let truth = seq
         .ground_truth()

@@ -8,18 +8,26 @@ use pso::{Control, Init, PsoParams, Topology};
 use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;
 
-fn arg(n: usize, default: u64) -> u64 {
-    std::env::args()
-        .nth(n)
-        .map(|a| a.parse().expect("arguments are integers"))
-        .unwrap_or(default)
+/// Minimises Rastrigin's function with the swarm.
+#[derive(Debug, clap::Parser)]
+struct Cli {
+    /// Dimensions.
+    #[arg(default_value_t = 30, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=10_000))]
+    dim: usize,
+    /// Particles.
+    #[arg(default_value_t = 40, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=100_000))]
+    particles: usize,
+    /// Iterations.
+    #[arg(default_value_t = 1000, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=10_000_000))]
+    iterations: usize,
+    /// Seed of the swarm's random numbers.
+    #[arg(default_value_t = 1)]
+    seed: u64,
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let dim = arg(1, 30) as usize;
-    let particles = arg(2, 40) as usize;
-    let iterations = arg(3, 1000) as usize;
-    let seed = arg(4, 1);
+    let cli = <Cli as clap::Parser>::parse();
+    let (dim, particles, iterations, seed) = (cli.dim, cli.particles, cli.iterations, cli.seed);
     // A ring of 2 neighbours on each side explores multimodal costs better
     // than the global best (see benches/BENCHMARKS.md, `## pso`).
     let pso = PsoParams::clerc_kennedy_2002()

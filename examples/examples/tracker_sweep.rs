@@ -167,38 +167,46 @@ fn mean_error(
     (!errs.is_empty()).then(|| errs.iter().sum::<f32>() / errs.len() as f32)
 }
 
+/// Tracks one sequence with settings overridden and prints its accuracy.
+#[derive(Debug, clap::Parser)]
+#[command(name = "tracker_sweep")]
+struct Cli {
+    /// The sequence folder (with a joints.csv).
+    #[arg(value_name = "SEQUENCE_DIR")]
+    sequence: std::path::PathBuf,
+    /// Frames at the start left out of the scores.
+    #[arg(long, default_value_t = 30)]
+    skip: usize,
+    /// One line per frame on stderr.
+    #[arg(long)]
+    verbose: bool,
+    /// End with each joint's mean height error above the floor.
+    #[arg(long)]
+    heights: bool,
+    /// Settings of the pipeline, `name=value` (the names are listed below).
+    #[arg(value_name = "NAME=VALUE")]
+    settings: Vec<String>,
+}
+
 fn run() -> Result<(), String> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    if args.is_empty() || args.iter().any(|a| a == "-h" || a == "--help") {
-        println!("usage: tracker_sweep <sequence-dir> [--skip N] [--verbose] [--heights] [name=value ...]");
-        for (n, what) in NAMES {
-            println!("  {n:<20} {what}");
-        }
-        return Ok(());
-    }
+    use clap::{CommandFactory, FromArgMatches};
+    let names: String = NAMES
+        .iter()
+        .map(|(n, what)| format!("  {n:<20} {what}\n"))
+        .collect();
+    let matches = Cli::command()
+        .after_help(format!("Settings:\n{names}"))
+        .get_matches();
+    let cli = Cli::from_arg_matches(&matches).map_err(|e| e.to_string())?;
     let mut params = PipelineParams::default();
-    let mut skip = 30usize;
-    let mut verbose = false;
-    let mut heights = false;
-    let mut dir = None;
-    let mut it = args.iter();
-    while let Some(a) = it.next() {
-        if a == "--verbose" {
-            verbose = true;
-        } else if a == "--heights" {
-            heights = true;
-        } else if a == "--skip" {
-            let v = it.next().ok_or("--skip needs a value")?;
-            skip = v.parse().map_err(|e| format!("--skip {v}: {e}"))?;
-        } else if let Some((n, v)) = a.split_once('=') {
-            set(&mut params, n, v)?;
-        } else if dir.is_none() {
-            dir = Some(a.clone());
-        } else {
-            return Err(format!("unexpected argument {a:?}"));
-        }
+    for a in &cli.settings {
+        let (n, v) = a
+            .split_once('=')
+            .ok_or_else(|| format!("unexpected argument {a:?} (settings are name=value)"))?;
+        set(&mut params, n, v)?;
     }
-    let dir = dir.ok_or("no sequence folder given")?;
+    let (skip, verbose, heights) = (cli.skip, cli.verbose, cli.heights);
+    let dir = cli.sequence.display().to_string();
     let seq = Sequence::open(Path::new(&dir)).map_err(|e| e.to_string())?;
     let truth = seq
         .ground_truth()

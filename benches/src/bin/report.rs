@@ -2,45 +2,56 @@
 //!
 //! `cargo run --release -p posture-benches --bin report -- [--quick] [fk|gng|pso|fitness|pipeline ...]`
 
-type Section = (&'static str, fn(bool) -> Option<serde_json::Value>);
+use clap::{Parser, ValueEnum};
+
+type Section = (Name, fn(bool) -> Option<serde_json::Value>);
+
+/// The components `report` measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum Name {
+    /// Forward kinematics of the 15-joint model.
+    Fk,
+    /// GNG-U2 training and its nearest-node search.
+    Gng,
+    /// The particle swarm on test functions.
+    Pso,
+    /// The fitness function of the skeleton fit.
+    Fitness,
+    /// The whole pipeline on a rendered clip.
+    Pipeline,
+}
+
+/// Measures each component and prints one JSON line for it.
+#[derive(Debug, Parser)]
+#[command(name = "report", version)]
+struct Cli {
+    /// Fewer repetitions: a quick look, not numbers to publish.
+    #[arg(long)]
+    quick: bool,
+    /// The components to measure [default: all, in this order].
+    #[arg(value_enum)]
+    only: Vec<Name>,
+}
 
 fn main() {
-    let mut quick = false;
-    let mut only: Vec<String> = Vec::new();
-    for arg in std::env::args().skip(1) {
-        match arg.as_str() {
-            "--quick" => quick = true,
-            "-h" | "--help" => {
-                println!("usage: report [--quick] [fk|gng|pso|fitness|pipeline ...]");
-                return;
-            }
-            name if !name.starts_with('-') => only.push(name.to_owned()),
-            other => {
-                eprintln!("report: unknown option {other}");
-                std::process::exit(2);
-            }
-        }
-    }
+    let cli = Cli::parse();
     let sections: [Section; 5] = [
-        ("fk", posture_benches::fk::report),
-        ("gng", posture_benches::gng::report),
-        ("pso", posture_benches::pso::report),
-        ("fitness", posture_benches::fitness::report),
-        ("pipeline", posture_benches::pipeline::report),
+        (Name::Fk, posture_benches::fk::report),
+        (Name::Gng, posture_benches::gng::report),
+        (Name::Pso, posture_benches::pso::report),
+        (Name::Fitness, posture_benches::fitness::report),
+        (Name::Pipeline, posture_benches::pipeline::report),
     ];
-    for name in &only {
-        if !sections.iter().any(|(n, _)| n == name) {
-            eprintln!("report: unknown section {name}");
-            std::process::exit(2);
-        }
-    }
     for (name, run) in sections {
-        if !only.is_empty() && !only.iter().any(|n| n == name) {
+        if !cli.only.is_empty() && !cli.only.contains(&name) {
             continue;
         }
-        match run(quick) {
+        match run(cli.quick) {
             Some(line) => println!("{line}"),
-            None => eprintln!("report: {name}: not measured yet"),
+            None => {
+                let shown = name.to_possible_value().map(|v| v.get_name().to_owned());
+                eprintln!("report: {}: not measured yet", shown.unwrap_or_default());
+            }
         }
     }
 }

@@ -185,32 +185,51 @@ fn evaluate(
     })
 }
 
+/// Fall detection over rendered sequences and UR Fall.
+#[derive(Debug, clap::Parser)]
+#[command(name = "fall_eval")]
+struct Cli {
+    /// The shared data folder [default: $POSTURE_DATA_DIR, else
+    /// <workspace>/../shared/data].
+    #[arg(long, value_name = "DIR")]
+    data: Option<PathBuf>,
+    /// Only the sequences whose name contains this text.
+    #[arg(long, value_name = "TEXT")]
+    only: Option<String>,
+    /// Keep the rendered sequence folders here.
+    #[arg(long, value_name = "DIR")]
+    keep: Option<PathBuf>,
+    /// The fall detector's confirmation time, seconds.
+    #[arg(long, value_name = "S")]
+    confirm_s: Option<f32>,
+    /// The tracker's seed (the GNG's is seed + 1, as the posture tool's).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Starting points of each frame's search (1 or 2).
+    #[arg(long, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=2))]
+    starts: Option<usize>,
+}
+
 fn main() -> Result<(), Box<dyn Error>> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let opt = |name: &str| {
-        args.iter()
-            .position(|a| a == name)
-            .and_then(|i| args.get(i + 1))
-            .cloned()
-    };
-    let data = opt("--data")
-        .map(PathBuf::from)
+    let cli = <Cli as clap::Parser>::parse();
+    let data = cli
+        .data
+        .clone()
         .or_else(|| std::env::var_os("POSTURE_DATA_DIR").map(PathBuf::from))
         .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data"));
-    let only = opt("--only");
-    let keep = opt("--keep").map(PathBuf::from);
+    let only = cli.only.clone();
+    let keep = cli.keep.clone();
     let mut params = RunParams::default();
-    if let Some(c) = opt("--confirm-s") {
-        params.fall.confirm_time_s = c.parse()?;
+    if let Some(c) = cli.confirm_s {
+        params.fall.confirm_time_s = c;
     }
-    if let Some(seed) = opt("--seed") {
+    if let Some(seed) = cli.seed {
         // as the `posture` tool's --seed
-        let seed: u64 = seed.parse()?;
         params.pipeline.tracker.seed = seed;
         params.pipeline.seed = seed.wrapping_add(1);
     }
-    if let Some(starts) = opt("--starts") {
-        params.pipeline.tracker.prediction_starts = starts.parse()?;
+    if let Some(starts) = cli.starts {
+        params.pipeline.tracker.prediction_starts = starts;
     }
     let root = keep.clone().unwrap_or_else(|| {
         std::env::temp_dir().join(format!("posture-fall-eval-{}", std::process::id()))

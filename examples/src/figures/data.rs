@@ -19,15 +19,28 @@ pub fn data_dir() -> PathBuf {
         .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data"))
 }
 
-/// The output folder: the value of `--out <dir>` on the command line, else
-/// `out`.
+/// The `--out <dir>` option every figure example takes (clap; flatten it
+/// into the example's own command line).
+#[derive(Debug, Clone, clap::Args)]
+pub struct OutArg {
+    /// Folder for the picture and its table.
+    #[arg(long, value_name = "DIR", default_value = "out")]
+    pub out: PathBuf,
+}
+
+/// The command line of a figure example that takes only `--out`.
+#[derive(Debug, Clone, clap::Parser)]
+pub struct FigureCli {
+    /// Where to write.
+    #[command(flatten)]
+    pub out: OutArg,
+}
+
+/// The output folder of a figure example that takes only `--out <dir>`
+/// (default `out`); `--help` and a bad option exit as clap does.
 #[must_use]
 pub fn out_dir() -> PathBuf {
-    let args: Vec<String> = std::env::args().collect();
-    args.iter()
-        .position(|a| a == "--out")
-        .and_then(|i| args.get(i + 1))
-        .map_or_else(|| PathBuf::from("out"), PathBuf::from)
+    <FigureCli as clap::Parser>::parse().out.out
 }
 
 /// A motion clip: the CMU clip `name` (for example `"002_06"`) from
