@@ -107,18 +107,11 @@ struct Sums {
 #[derive(Debug, clap::Parser)]
 #[command(name = "oracle_probe")]
 struct Cli {
-    /// The sequence folder (with a joints.csv).
-    #[arg(value_name = "SEQUENCE_DIR")]
-    sequence: std::path::PathBuf,
-    /// Frames at the start left out.
-    #[arg(long, default_value_t = 30)]
-    skip: usize,
+    #[command(flatten)]
+    probe: posture_examples::figures::SequenceProbe,
     /// Seed of the tracker.
     #[arg(long)]
     seed: Option<u64>,
-    /// One line per frame on stderr.
-    #[arg(long)]
-    verbose: bool,
 }
 
 fn run() -> Result<(), String> {
@@ -127,8 +120,8 @@ fn run() -> Result<(), String> {
     if let Some(seed) = cli.seed {
         params.tracker.seed = seed;
     }
-    let (skip, verbose) = (cli.skip, cli.verbose);
-    let dir = cli.sequence.display().to_string();
+    let (skip, verbose) = (cli.probe.skip, cli.probe.verbose);
+    let dir = cli.probe.sequence.display().to_string();
     let seq = Sequence::open(Path::new(&dir)).map_err(|e| e.to_string())?;
     let truth = seq
         .ground_truth()

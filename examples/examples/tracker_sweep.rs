@@ -171,15 +171,8 @@ fn mean_error(
 #[derive(Debug, clap::Parser)]
 #[command(name = "tracker_sweep")]
 struct Cli {
-    /// The sequence folder (with a joints.csv).
-    #[arg(value_name = "SEQUENCE_DIR")]
-    sequence: std::path::PathBuf,
-    /// Frames at the start left out of the scores.
-    #[arg(long, default_value_t = 30)]
-    skip: usize,
-    /// One line per frame on stderr.
-    #[arg(long)]
-    verbose: bool,
+    #[command(flatten)]
+    probe: posture_examples::figures::SequenceProbe,
     /// End with each joint's mean height error above the floor.
     #[arg(long)]
     heights: bool,
@@ -205,8 +198,8 @@ fn run() -> Result<(), String> {
             .ok_or_else(|| format!("unexpected argument {a:?} (settings are name=value)"))?;
         set(&mut params, n, v)?;
     }
-    let (skip, verbose, heights) = (cli.skip, cli.verbose, cli.heights);
-    let dir = cli.sequence.display().to_string();
+    let (skip, verbose, heights) = (cli.probe.skip, cli.probe.verbose, cli.heights);
+    let dir = cli.probe.sequence.display().to_string();
     let seq = Sequence::open(Path::new(&dir)).map_err(|e| e.to_string())?;
     let truth = seq
         .ground_truth()

@@ -43,22 +43,10 @@ fn rendered() -> &'static Path {
     SEQ.get_or_init(|| {
         let dir = temp("rendered").join("seq");
         let bvh = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/cmu_002_01.bvh");
-        let o = posture_render(&[
-            bvh.as_os_str(),
-            dir.as_os_str(),
-            OsStr::new("--frames"),
-            OsStr::new("24"),
-            OsStr::new("--width"),
-            OsStr::new("160"),
-            OsStr::new("--height"),
-            OsStr::new("120"),
-            OsStr::new("--focal"),
-            OsStr::new("142.855"),
-            OsStr::new("--hold"),
-            OsStr::new("4"),
-            OsStr::new("--blend"),
-            OsStr::new("4"),
-        ]);
+        let opts = "--frames 24 --width 160 --height 120 --focal 142.855 --hold 4 --blend 4";
+        let mut args = vec![bvh.as_os_str(), dir.as_os_str()];
+        args.extend(opts.split(' ').map(OsStr::new));
+        let o = posture_render(&args);
         assert_eq!(code(&o), 0, "render: {}", stderr(&o));
         dir
     })
@@ -84,16 +72,20 @@ fn copy_dir(from: &Path, to: &Path) {
     }
 }
 
-fn track(seq: &Path, out: &Path, extra: &[&str]) -> Output {
+/// `posture <command> <input> --out <out> <fixed...> <extra...>`.
+fn run_on(command: &str, input: &Path, out: &Path, fixed: &[&str], extra: &[&str]) -> Output {
     let mut args: Vec<&OsStr> = vec![
-        OsStr::new("track"),
-        seq.as_os_str(),
+        OsStr::new(command),
+        input.as_os_str(),
         OsStr::new("--out"),
         out.as_os_str(),
-        OsStr::new("-q"),
     ];
-    args.extend(extra.iter().map(OsStr::new));
+    args.extend(fixed.iter().chain(extra).map(OsStr::new));
     posture(&args)
+}
+
+fn track(seq: &Path, out: &Path, extra: &[&str]) -> Output {
+    run_on("track", seq, out, &["-q"], extra)
 }
 
 fn no_partial_files(dir: &Path) {
@@ -327,16 +319,7 @@ fn raw_frames(name: &str, n: usize) -> PathBuf {
 }
 
 fn convert(src: &Path, out: &Path, extra: &[&str]) -> Output {
-    let mut args: Vec<&OsStr> = vec![
-        OsStr::new("convert"),
-        src.as_os_str(),
-        OsStr::new("--out"),
-        out.as_os_str(),
-        OsStr::new("--fx"),
-        OsStr::new("142.855"),
-    ];
-    args.extend(extra.iter().map(OsStr::new));
-    posture(&args)
+    run_on("convert", src, out, &["--fx", "142.855"], extra)
 }
 
 #[test]

@@ -97,9 +97,17 @@ const INTRINSICS: &str = r#"{"width": 320, "height": 240, "fx": 285.7, "fy": 285
 const META: &str = r#"{"fps": 30, "floor": [0, -1, 0, 1], "source": "test"}"#;
 const URFD: &str = "fall-01,1,-1,0.1\nfall-01,2,0,0.2\nfall-01,3,1,0.3\n";
 
-fn check<T: std::fmt::Debug>(path: &Path, r: Result<T, Error>) -> Result<(), TestCaseError> {
-    if let Err(e) = &r {
-        prop_assert!(names_file(e, path), "{e}");
+/// Writes `bytes` as the file `name` and reads it back with `read`: `Ok`
+/// or an error naming the file.
+fn fuzz<T>(
+    name: &str,
+    bytes: &[u8],
+    read: impl Fn(&Path) -> Result<T, Error>,
+) -> Result<(), TestCaseError> {
+    let path = temp_file(name);
+    fs::write(&path, bytes).unwrap();
+    if let Err(e) = read(&path) {
+        prop_assert!(names_file(&e, &path), "{e}");
     }
     Ok(())
 }
@@ -116,37 +124,27 @@ proptest! {
 
     #[test]
     fn joints_csv_never_panics(bytes in bytes_or_mutation(JOINTS)) {
-        let path = temp_file("joints.csv");
-        fs::write(&path, &bytes).unwrap();
-        check(&path, posture::read_joints_csv(&path))?;
+        fuzz("joints.csv", &bytes, posture::read_joints_csv)?;
     }
 
     #[test]
     fn labels_csv_never_panics(bytes in bytes_or_mutation(LABELS)) {
-        let path = temp_file("labels.csv");
-        fs::write(&path, &bytes).unwrap();
-        check(&path, posture::read_labels_csv(&path))?;
+        fuzz("labels.csv", &bytes, posture::read_labels_csv)?;
     }
 
     #[test]
     fn intrinsics_json_never_panics(bytes in bytes_or_mutation(INTRINSICS)) {
-        let path = temp_file("intrinsics.json");
-        fs::write(&path, &bytes).unwrap();
-        check(&path, posture::read_intrinsics(&path))?;
+        fuzz("intrinsics.json", &bytes, posture::read_intrinsics)?;
     }
 
     #[test]
     fn sequence_json_never_panics(bytes in bytes_or_mutation(META)) {
-        let path = temp_file("sequence.json");
-        fs::write(&path, &bytes).unwrap();
-        check(&path, posture::read_meta(&path))?;
+        fuzz("sequence.json", &bytes, posture::read_meta)?;
     }
 
     #[test]
     fn urfd_labels_never_panic(bytes in bytes_or_mutation(URFD)) {
-        let path = temp_file("urfd.csv");
-        fs::write(&path, &bytes).unwrap();
-        check(&path, posture::read_urfd_labels(&path, Some("fall-01"), None))?;
+        fuzz("urfd.csv", &bytes, |p| posture::read_urfd_labels(p, Some("fall-01"), None))?;
     }
 }
 
@@ -158,12 +156,11 @@ proptest! {
         prop::collection::vec(any::<u8>(), 0..300),
         mutated(valid_png()),
     ]) {
-        let path = temp_file("frame.png");
-        fs::write(&path, &bytes).unwrap();
-        check(&path, posture::read_depth_png(&path))?;
-        match posture::read_depth_png_sized(&path, Some((16, 12))) {
-            Ok(img) => prop_assert_eq!((img.width(), img.height()), (16, 12)),
-            Err(e) => prop_assert!(names_file(&e, &path), "{e}"),
-        }
+        fuzz("frame.png", &bytes, posture::read_depth_png)?;
+        fuzz("frame.png", &bytes, |p| {
+            let img = posture::read_depth_png_sized(p, Some((16, 12)))?;
+            assert_eq!((img.width(), img.height()), (16, 12));
+            Ok(img)
+        })?;
     }
 }

@@ -36,6 +36,21 @@ pub struct FigureCli {
     pub out: OutArg,
 }
 
+/// The options of the examples that track one sequence folder against
+/// its ground truth (`tracker_sweep`, `oracle_probe`).
+#[derive(Debug, Clone, clap::Args)]
+pub struct SequenceProbe {
+    /// The sequence folder (with a joints.csv).
+    #[arg(value_name = "SEQUENCE_DIR")]
+    pub sequence: PathBuf,
+    /// Frames at the start left out of the scores.
+    #[arg(long, default_value_t = 30)]
+    pub skip: usize,
+    /// One line per frame on stderr.
+    #[arg(long)]
+    pub verbose: bool,
+}
+
 /// The output folder of a figure example that takes only `--out <dir>`
 /// (default `out`); `--help` and a bad option exit as clap does.
 #[must_use]

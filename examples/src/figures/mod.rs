@@ -19,7 +19,7 @@ use crate::draw::Rgb;
 
 pub use data::{
     bundled_clip, cmu_clip, data_dir, frame_mpjpe, out_dir, urfd_fall01, walk_config, Clip,
-    FigureCli, OutArg, UrFall,
+    FigureCli, OutArg, SequenceProbe, UrFall,
 };
 pub use motion::sideways_fall_bvh;
 pub use panels::{
