@@ -113,24 +113,26 @@ pub struct RenderArgs {
 /// The render options of the command line applied to the default
 /// configuration.
 pub fn render_config(args: &RenderArgs) -> Result<RenderConfig, CliError> {
-    let mut cfg = RenderConfig::default();
-    cfg.width = args.width;
-    cfg.height = args.height;
-    cfg.focal = args.focal;
+    let mut cfg = RenderConfig {
+        width: args.width,
+        height: args.height,
+        focal: args.focal,
+        seed: args.seed,
+        frame_step: args.step,
+        start_frame: args.start,
+        tpose_hold: args.hold,
+        tpose_blend: args.blend,
+        ..RenderConfig::default()
+    };
     cfg.camera.distance = args.distance;
     cfg.camera.height = args.camera_height;
     cfg.camera.yaw_deg = args.yaw;
     cfg.camera.pitch_deg = args.pitch;
     cfg.body.height_scale = args.body_scale;
     cfg.body.girth_scale = args.girth_scale;
-    cfg.seed = args.seed;
-    cfg.frame_step = args.step;
-    cfg.start_frame = args.start;
     if args.frames.is_some() {
         cfg.max_frames = args.frames;
     }
-    cfg.tpose_hold = args.hold;
-    cfg.tpose_blend = args.blend;
     if args.wall.is_some() {
         cfg.wall = args.wall;
     }

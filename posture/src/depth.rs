@@ -14,8 +14,9 @@ pub struct DepthImage {
 impl DepthImage {
     /// Wraps raw depth units; the length must be `width * height`.
     pub fn new(width: u32, height: u32, data: Vec<u16>) -> Result<Self, Error> {
-        let expected = width as usize * height as usize;
-        if width == 0 || height == 0 || data.len() != expected {
+        // checked: on a 32-bit target two u32 sides can overflow usize
+        let expected = (width as usize).checked_mul(height as usize);
+        if width == 0 || height == 0 || expected != Some(data.len()) {
             return Err(Error::ImageSize {
                 expected_width: width,
                 expected_height: height,

@@ -144,12 +144,15 @@ pub fn convert_raw_frames_with(
     intrinsics.validate()?;
     let frames = list_raw_frames(src_dir)?;
     if !opts.allow_gaps {
-        if let Some(w) = frames.windows(2).find(|w| w[1].number != w[0].number + 1) {
+        if let Some(w) = frames
+            .windows(2)
+            .find(|w| w[0].number.checked_add(1) != Some(w[1].number))
+        {
             return Err(Error::FrameNumbering {
                 path: src_dir.to_path_buf(),
                 reason: format!(
                     "source frame {} is missing (after {}, before {})",
-                    w[0].number + 1,
+                    w[0].number.saturating_add(1),
                     w[0].path.display(),
                     w[1].path.display()
                 ),
