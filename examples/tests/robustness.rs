@@ -113,8 +113,10 @@ fn out_equal_to_the_sequence_keeps_its_ground_truth() {
     assert!(stderr(&o).contains("ground truth"), "{}", stderr(&o));
     assert_eq!(fs::read(seq.join("joints.csv")).unwrap(), truth);
     // inside the sequence, or a folder holding another sequence: refused too
-    let o = track(&seq, &seq.join("depth/out"), &[]);
-    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    for inside in ["depth/out", "depth/..", "new/../depth/x"] {
+        let o = track(&seq, &seq.join(inside), &[]);
+        assert_eq!(code(&o), 2, "{inside}: {}", stderr(&o));
+    }
     let other = sequence("out-is-other-seq");
     let o = track(&seq, &other, &[]);
     assert_eq!(code(&o), 2, "{}", stderr(&o));

@@ -20,25 +20,20 @@ const EVENTS_HEADER: &str = "frame,event,onset_frame";
 /// `..`), the part that does not exist yet appended as written.
 fn resolve(p: &Path) -> Result<PathBuf, CliError> {
     let abs = std::path::absolute(p).map_err(|e| CliError::io(p, e))?;
-    let mut base = abs.clone();
-    let mut rest = Vec::new();
-    while !base.exists() {
-        match (base.file_name(), base.parent()) {
-            (Some(name), Some(parent)) => {
-                rest.push(name.to_owned());
-                base = parent.to_path_buf();
-            }
-            _ => break,
-        }
+    let comps: Vec<Component> = abs.components().collect();
+    let mut k = comps.len();
+    while k > 0 && !comps[..k].iter().collect::<PathBuf>().exists() {
+        k -= 1;
     }
-    let mut out = base.canonicalize().unwrap_or(base);
-    for c in rest.iter().rev() {
-        match Path::new(c).components().next() {
-            Some(Component::ParentDir) => {
+    let prefix: PathBuf = comps[..k].iter().collect();
+    let mut out = prefix.canonicalize().unwrap_or(prefix);
+    for c in &comps[k..] {
+        match c {
+            Component::ParentDir => {
                 out.pop();
             }
-            Some(Component::CurDir) | None => {}
-            _ => out.push(c),
+            Component::CurDir => {}
+            other => out.push(other),
         }
     }
     Ok(out)
@@ -250,5 +245,8 @@ mod tests {
         let base = std::env::temp_dir().canonicalize().unwrap();
         let p = resolve(&base.join("posture-no-such/a/../b")).unwrap();
         assert_eq!(p, base.join("posture-no-such/b"));
+        // an existing part with `..` in it is resolved by the file system
+        let p = resolve(&base.join("./posture-no-such/../c")).unwrap();
+        assert_eq!(p, base.join("c"));
     }
 }
