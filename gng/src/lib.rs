@@ -43,9 +43,11 @@
 //!
 //! Where the paper's text is literally wrong its form is still available:
 //! threshold insertion ([`Insertion::ErrorThreshold`], ERRATA 3) and
-//! `E_r = 0.1 (E_q + E_f)` ([`Inherit::ScaledSum`], ERRATA 4); the eq. 24-25
-//! node weight comes as printed ([`NodeWeight::Degree`]) and inverted
-//! ([`NodeWeight::InverseDegree`], ERRATA 15).
+//! `E_r = 0.1 (E_q + E_f)` ([`Inherit::ScaledSum`], ERRATA 4).
+//!
+//! The node weights of the paper's fitness (eqs. 24-25, by degree or
+//! inverse degree, ERRATA 15) are not here: they belong to the fitness,
+//! and `posture` computes them from [`NodeRef::degree`] (see CHANGELOG.md).
 //!
 //! # Tracking
 //!
@@ -97,4 +99,4 @@ pub use crate::gng::{Gng, Gng2, Gng3, COORD_LIMIT};
 pub use crate::params::{GngParams, Inherit, Insertion, Metric, Search, UtilityParams};
 pub use crate::snapshot::{NodeSnapshot, Snapshot};
 pub use crate::train::{Stop, TrainSummary, NODES_SIGNAL_BUDGET};
-pub use crate::view::{EdgeRef, NodeId, NodeRef, NodeWeight};
+pub use crate::view::{EdgeRef, NodeId, NodeRef};

@@ -1,5 +1,4 @@
-//! Read access to a network: typed node handles, node and edge views, node
-//! weights.
+//! Read access to a network: typed node handles, node and edge views.
 
 use crate::graph::FREE;
 use crate::Gng;
@@ -89,17 +88,6 @@ pub struct EdgeRef {
     pub age: u32,
 }
 
-/// The node weight of the paper's fitness (eqs. 24-25, ERRATA 15).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-pub enum NodeWeight {
-    /// The literal eqs. 24-25: a node weighs its number of edges.
-    Degree,
-    /// `1 / degree`: nodes with fewer edges (silhouette, limbs) weigh more,
-    /// as the text before eq. 24 argues (ERRATA 15).
-    InverseDegree,
-}
-
 impl<const D: usize> Gng<D> {
     pub(crate) fn id_of(&self, dense: u32) -> NodeId {
         let slot = self.graph.slot_of[dense as usize];
@@ -144,22 +132,5 @@ impl<const D: usize> Gng<D> {
     #[must_use]
     pub fn node(&self, id: NodeId) -> Option<NodeRef<'_, D>> {
         self.dense_of(id).map(|dense| NodeRef { net: self, dense })
-    }
-
-    /// Every node with its weight for the fitness of eqs. 24-25. A node
-    /// without edges (only while the network is being seeded) weighs 0 by
-    /// degree and 1 by inverse degree.
-    #[must_use]
-    pub fn node_weights(&self, w: NodeWeight) -> Vec<(NodeId, f32)> {
-        self.nodes()
-            .map(|n| {
-                let deg = n.degree();
-                let weight = match w {
-                    NodeWeight::Degree => deg as f32,
-                    NodeWeight::InverseDegree => 1.0 / deg.max(1) as f32,
-                };
-                (n.id(), weight)
-            })
-            .collect()
     }
 }

@@ -3,7 +3,7 @@
 mod common;
 
 use common::*;
-use gng::{Gng, Gng2, Gng3, GngError, GngParams, NodeWeight, Search, Stop};
+use gng::{Gng, Gng2, Gng3, GngError, GngParams, Search, Stop};
 
 #[test]
 fn zero_dimension_is_an_error() {
@@ -133,23 +133,6 @@ fn handles_fail_safely_after_removal() {
     for n in net.nodes() {
         assert_eq!(net.node(n.id()).unwrap().position(), n.position());
     }
-}
-
-#[test]
-fn node_weights_follow_degrees() {
-    let pts = uniform::<2>(1000, 5);
-    let mut net = Gng2::new(GngParams::fritzke_1995()).unwrap();
-    net.train(&pts, Stop::Nodes(30), &mut rng(5)).unwrap();
-    let deg = net.node_weights(NodeWeight::Degree);
-    let inv = net.node_weights(NodeWeight::InverseDegree);
-    assert_eq!(deg.len(), 30);
-    for ((id, d), (id2, i)) in deg.iter().zip(&inv) {
-        assert_eq!(id, id2);
-        assert_eq!(*d, net.node(*id).unwrap().degree() as f32);
-        assert!((d * i - 1.0).abs() < 1e-6);
-    }
-    let total: f32 = deg.iter().map(|x| x.1).sum();
-    assert_eq!(total as usize, 2 * net.edge_count());
 }
 
 #[test]
