@@ -86,6 +86,7 @@
 mod error;
 mod gng;
 mod graph;
+mod lookup;
 mod params;
 pub mod reference;
 mod scan;
@@ -96,6 +97,7 @@ mod view;
 
 pub use crate::error::GngError;
 pub use crate::gng::{Gng, Gng2, Gng3, COORD_LIMIT};
+pub use crate::lookup::{Lookup, NearestNode, KD_TREE_FROM_NODES, KD_TREE_FROM_QUERIES};
 pub use crate::params::{GngParams, Inherit, Insertion, Metric, Search, UtilityParams};
 pub use crate::snapshot::{NodeSnapshot, Snapshot};
 pub use crate::train::{Stop, TrainSummary, NODES_SIGNAL_BUDGET};

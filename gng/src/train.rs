@@ -162,16 +162,14 @@ impl<const D: usize> Gng<D> {
     }
 
     /// Mean over `points` of the squared (weighted) distance to the nearest
-    /// node: the quantisation error the benchmark reports.
+    /// node: the quantisation error the benchmark reports. The nearest
+    /// nodes come from [`Gng::nearest_nodes`]'s choice of structure (a k-d
+    /// tree for many points); the value is the same bit for bit whichever
+    /// answers.
     pub fn quantisation_error(&self, points: &[[f32; D]]) -> Result<f32, GngError> {
         check_points(points)?;
-        if self.graph.len() == 0 {
-            return Err(GngError::EmptyNetwork);
-        }
         let mut sum = 0.0f64;
-        for p in points {
-            sum += f64::from(self.nearest2(p).d1);
-        }
+        self.for_each_nearest(points, crate::Lookup::Auto, |_, d| sum += f64::from(d))?;
         Ok((sum / points.len() as f64) as f32)
     }
 }

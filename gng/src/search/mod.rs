@@ -7,6 +7,7 @@
 
 pub(crate) mod grid;
 pub(crate) mod linear;
+pub(crate) mod tree;
 
 /// The two nearest nodes and their weighted squared distances. With a
 /// single node, `i2 == u32::MAX` and `d2 == f32::INFINITY`.
