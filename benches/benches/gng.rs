@@ -1,13 +1,17 @@
 //! Criterion bench `gng`: growth on `bench/human20k.txt` with Fišer et
 //! al.'s parameters (grid search, linear scan, plain reference), and the
-//! tracking frame update (2,000 signals on a GNG-U2 network).
+//! tracking frame update (2,000 signals on a GNG-U2 network); the
+//! nearest node of every point against a trained network by its own
+//! index, a linear scan and a `kiddo` k-d tree (`gng/nearest_20k`).
 //!
 //! `cargo bench -p posture-benches --bench gng`
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use gng::reference::ReferenceGng;
-use gng::{GngParams, Search, Stop};
-use posture_benches::gng::{grow_reference, grow_to, human20k, params, tracking_network};
+use gng::{GngParams, Lookup, Search, Stop};
+use posture_benches::gng::{
+    grow_reference, grow_to, grown, human20k, kd_tree_in_loop_us, params, tracking_network,
+};
 use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;
 
@@ -77,5 +81,33 @@ fn tracking(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, growth, tracking);
+fn nearest(c: &mut Criterion) {
+    let Some(points) = human20k() else {
+        return;
+    };
+    let mut g = c.benchmark_group("gng/nearest_20k");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(points.len() as u64));
+    for n in [200usize, 1000, 5000] {
+        let Some(net) = grown(&points, n, 0) else {
+            return;
+        };
+        for (name, lookup) in [
+            ("index", Lookup::Index),
+            ("scan", Lookup::Scan),
+            ("kdtree", Lookup::KdTree),
+        ] {
+            g.bench_with_input(BenchmarkId::new(name, n), &n, |b, _| {
+                b.iter(|| net.nearest_nodes_with(&points, lookup).map(|v| v.len()));
+            });
+        }
+        // the tree's share of 1,000 learning steps, were it the index
+        g.bench_with_input(BenchmarkId::new("kdtree_in_loop_1000", n), &n, |b, _| {
+            b.iter(|| kd_tree_in_loop_us(&net, &points, 1000, 1));
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, growth, tracking, nearest);
 criterion_main!(benches);

@@ -3,12 +3,16 @@
 //! quantisation error), for the fast engine (grid search), the linear scan,
 //! and the plain reference implementation; and the tracking case (2,000
 //! signals per frame on a GNG-U2 network with `max_nodes = 200`, which its
-//! utility removals hold at about 171 nodes on this cloud).
+//! utility removals hold at about 171 nodes on this cloud). The `lookup`
+//! field: the nearest node of all 20,000 points against a trained network
+//! by its own index (grid or scan), a linear scan, and a `kiddo` k-d tree
+//! built for the call, plus what a k-d tree would cost per signal inside
+//! the learning loop.
 
 use std::time::Instant;
 
 use gng::reference::ReferenceGng;
-use gng::{Gng3, GngParams, Search, Stop};
+use gng::{Gng3, GngParams, Lookup, Search, Stop};
 use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;
 
@@ -208,6 +212,7 @@ pub fn report(quick: bool) -> Option<serde_json::Value> {
         .map(|s| grow_reference(&points, 1000, s))
         .collect();
     let naive_t1000 = median(&mut naive);
+    let lookup = lookup_report(&points, sizes, if quick { 1 } else { 5 });
     Some(serde_json::json!({
         "bench": "gng",
         "t200_s": col(&runs, 0, wall),
@@ -226,5 +231,118 @@ pub fn report(quick: bool) -> Option<serde_json::Value> {
         "cpu_frame_ms": frame_cpu,
         "frame_nodes": frame_nodes,
         "seeds": seeds,
+        "lookup": lookup,
     }))
+}
+
+/// A network grown to `n` nodes on the points with Fišer's parameters
+/// (the training picks its index: the grid from 200 nodes on).
+#[must_use]
+pub fn grown(points: &[[f32; 3]], n: usize, seed: u64) -> Option<Gng3> {
+    let mut rng = Pcg64Mcg::seed_from_u64(seed);
+    let mut net = Gng3::new(params(Search::AUTO)).ok()?;
+    net.train(points, Stop::Nodes(n), &mut rng).ok()?;
+    Some(net)
+}
+
+/// Milliseconds for the nearest node of every point, by `lookup` (the
+/// k-d tree's build included), the best of `reps` runs (a lower bound
+/// that a busy machine inflates least).
+#[must_use]
+pub fn lookup_ms(net: &Gng3, points: &[[f32; 3]], lookup: Lookup, reps: usize) -> f64 {
+    let mut best = f64::INFINITY;
+    for _ in 0..reps.max(1) {
+        let t = Instant::now();
+        let found = net.nearest_nodes_with(points, lookup).map(|v| v.len());
+        let ms = t.elapsed().as_secs_f64() * 1e3;
+        if found.ok() != Some(points.len()) {
+            return f64::NAN;
+        }
+        best = best.min(ms);
+    }
+    best
+}
+
+/// What a k-d tree would cost inside the learning loop, where each signal
+/// moves its winner and the winner's neighbours: per signal, one
+/// nearest-and-second query on a mutable `kiddo` tree plus a remove and an
+/// add for each node that moves (by Fišer's `eps_b`, `eps_n`, over the
+/// network's own edges). Only the search structure's work, none of the
+/// rest of a step; microseconds per signal, the best of `reps` runs of
+/// `signals` signals. Compare it with a whole step of the engine
+/// ([`grow`]'s times over its signals): when the tree's share alone is
+/// larger, the tree cannot win there.
+#[must_use]
+pub fn kd_tree_in_loop_us(net: &Gng3, points: &[[f32; 3]], signals: usize, reps: usize) -> f64 {
+    use kiddo::{MutableKdTree, SquaredEuclidean};
+    let index: std::collections::HashMap<_, _> =
+        net.nodes().enumerate().map(|(i, n)| (n.id(), i)).collect();
+    let nbrs: Vec<Vec<usize>> = net
+        .nodes()
+        .map(|n| {
+            n.neighbours()
+                .filter_map(|m| index.get(&m).copied())
+                .collect()
+        })
+        .collect();
+    let p = GngParams::fiser_2013();
+    let two = std::num::NonZeroUsize::MIN.saturating_add(1);
+    let mut best = f64::INFINITY;
+    for rep in 0..reps.max(1) {
+        let mut pos: Vec<[f32; 3]> = net.nodes().map(|n| n.position()).collect();
+        let Ok(mut tree) = MutableKdTree::<f32, 3>::new_from_slice(&pos) else {
+            return f64::NAN;
+        };
+        let mut rng = Pcg64Mcg::seed_from_u64(rep as u64);
+        let t = Instant::now();
+        for _ in 0..signals {
+            let v = points[rand::Rng::random_range(&mut rng, 0..points.len())];
+            let near = tree
+                .query(&v)
+                .nearest_n::<SquaredEuclidean<f32>>(two)
+                .execute();
+            let Some(w) = near.first().map(|r| r.item as usize) else {
+                return f64::NAN;
+            };
+            let movers = std::iter::once((w, p.eps_b)).chain(nbrs[w].iter().map(|&m| (m, p.eps_n)));
+            for (i, eps) in movers {
+                let old = pos[i];
+                let new: [f32; 3] = std::array::from_fn(|j| old[j] + eps * (v[j] - old[j]));
+                tree.remove(&old, i as u32);
+                if tree.add(&new, i as u32).is_err() {
+                    return f64::NAN;
+                }
+                pos[i] = new;
+            }
+        }
+        best = best.min(t.elapsed().as_secs_f64() * 1e6 / signals.max(1) as f64);
+    }
+    best
+}
+
+/// The `lookup` part of the report: at each size, the milliseconds for
+/// the nearest node of all 20,000 points by the network's own index, a
+/// linear scan and a k-d tree (built in the call), what
+/// [`Lookup::Auto`] takes, and the k-d tree's in-loop cost per signal.
+#[must_use]
+pub fn lookup_report(points: &[[f32; 3]], sizes: &[usize], reps: usize) -> serde_json::Value {
+    let mut rows = serde_json::Map::new();
+    for &n in sizes {
+        let Some(net) = grown(points, n, 0) else {
+            continue;
+        };
+        let ms = |l| lookup_ms(&net, points, l, reps);
+        rows.insert(
+            n.to_string(),
+            serde_json::json!({
+                "index_ms": ms(Lookup::Index),
+                "scan_ms": ms(Lookup::Scan),
+                "kdtree_ms": ms(Lookup::KdTree),
+                "auto_ms": ms(Lookup::Auto),
+                "index_is_grid": net.uses_grid(),
+                "kdtree_in_loop_us_per_signal": kd_tree_in_loop_us(&net, points, 20_000, reps),
+            }),
+        );
+    }
+    serde_json::Value::Object(rows)
 }

@@ -80,3 +80,8 @@ pub use root::RootPose;
 pub use spec::{DhRow, FrameKind, FrameSpec, Param, IDENTITY_ROTATION};
 pub use tree::{KinematicTree, ResolvedFrame};
 pub use trig::sin_cos;
+
+/// The README's example, run as a doctest (so the README cannot go stale).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

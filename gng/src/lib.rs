@@ -79,9 +79,27 @@
 //! the smaller node index). Node handles ([`NodeId`]) are generational: a
 //! handle to a removed node returns `None`, never another node.
 //!
-//! Dependencies: `rand` (the caller's RNG drives sampling), `thiserror`
-//! (the error enum), `serde` (optional, feature `serde`: snapshots and
-//! parameters).
+//! # Nearest-node queries
+//!
+//! [`Gng::nearest`] answers one point from the training's own search
+//! structure; [`Gng::nearest_nodes`] answers many, and for a batch of at
+//! least [`KD_TREE_FROM_QUERIES`] points against at least
+//! [`KD_TREE_FROM_NODES`] nodes first builds a k-d tree (crate `kiddo`),
+//! which the measurements in `benches/BENCHMARKS.md` show to be the
+//! fastest there. [`Lookup`] chooses the structure by hand; every choice
+//! gives the same nodes and bit-identical distances, which
+//! `tests/lookup.rs` checks against a brute-force scan.
+//!
+//! # Dependencies
+//!
+//! - `rand`: the caller's RNG draws the signals.
+//! - `thiserror`: the error enum.
+//! - `kiddo`: the k-d tree behind batches of nearest-node queries. It is
+//!   not the search inside the learning loop, where every signal moves a
+//!   few nodes: there a tree would remove and re-add each of them, which
+//!   alone costs more than a whole step with the grid (measured by the
+//!   `gng` report's `kdtree_in_loop_us_per_signal`).
+//! - `serde` (optional, feature `serde`): snapshots and parameters.
 
 mod error;
 mod gng;
@@ -102,3 +120,8 @@ pub use crate::params::{GngParams, Inherit, Insertion, Metric, Search, UtilityPa
 pub use crate::snapshot::{NodeSnapshot, Snapshot};
 pub use crate::train::{Stop, TrainSummary, NODES_SIGNAL_BUDGET};
 pub use crate::view::{EdgeRef, NodeId, NodeRef};
+
+/// The README's example, run as a doctest (so the README cannot go stale).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -84,3 +84,8 @@ pub use params::{Boundary, PsoParams, Topology, VelocityLimit};
 pub use problem::{FnProblem, Problem};
 pub use result::{Control, IterationInfo, PsoResult, Termination};
 pub use solver::Pso;
+
+/// The README's example, run as a doctest (so the README cannot go stale).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
