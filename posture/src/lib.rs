@@ -52,3 +52,8 @@ pub use synth::{
     EXAMPLE_BVH, HEAD_CENTRE_ABOVE_HEAD_BONE,
 };
 pub use tracker::{Fit, TrackStatus, Tracker, TrackerParams};
+
+/// The README's example, run as a doctest (so the README cannot go stale).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
