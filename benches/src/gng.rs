@@ -320,18 +320,42 @@ pub fn kd_tree_in_loop_us(net: &Gng3, points: &[[f32; 3]], signals: usize, reps:
     best
 }
 
+/// As many points as `points`, uniform over their bounding box (queries
+/// mostly away from the cloud, in its empty space).
+#[must_use]
+pub fn box_queries(points: &[[f32; 3]], seed: u64) -> Vec<[f32; 3]> {
+    let mut lo = [f32::INFINITY; 3];
+    let mut hi = [f32::NEG_INFINITY; 3];
+    for p in points {
+        for j in 0..3 {
+            lo[j] = lo[j].min(p[j]);
+            hi[j] = hi[j].max(p[j]);
+        }
+    }
+    let mut rng = Pcg64Mcg::seed_from_u64(seed);
+    (0..points.len())
+        .map(|_| {
+            std::array::from_fn(|j| lo[j] + (hi[j] - lo[j]) * rand::Rng::random::<f32>(&mut rng))
+        })
+        .collect()
+}
+
 /// The `lookup` part of the report: at each size, the milliseconds for
 /// the nearest node of all 20,000 points by the network's own index, a
-/// linear scan and a k-d tree (built in the call), what
-/// [`Lookup::Auto`] takes, and the k-d tree's in-loop cost per signal.
+/// linear scan and a k-d tree (built in the call), and what
+/// [`Lookup::Auto`] takes; the same for 20,000 points uniform over the
+/// cloud's bounding box (`box_` fields); and the k-d tree's in-loop cost
+/// per signal.
 #[must_use]
 pub fn lookup_report(points: &[[f32; 3]], sizes: &[usize], reps: usize) -> serde_json::Value {
     let mut rows = serde_json::Map::new();
+    let spread = box_queries(points, 5);
     for &n in sizes {
         let Some(net) = grown(points, n, 0) else {
             continue;
         };
         let ms = |l| lookup_ms(&net, points, l, reps);
+        let box_ms = |l| lookup_ms(&net, &spread, l, reps);
         rows.insert(
             n.to_string(),
             serde_json::json!({
@@ -339,6 +363,9 @@ pub fn lookup_report(points: &[[f32; 3]], sizes: &[usize], reps: usize) -> serde
                 "scan_ms": ms(Lookup::Scan),
                 "kdtree_ms": ms(Lookup::KdTree),
                 "auto_ms": ms(Lookup::Auto),
+                "box_index_ms": box_ms(Lookup::Index),
+                "box_scan_ms": box_ms(Lookup::Scan),
+                "box_kdtree_ms": box_ms(Lookup::KdTree),
                 "index_is_grid": net.uses_grid(),
                 "kdtree_in_loop_us_per_signal": kd_tree_in_loop_us(&net, points, 20_000, reps),
             }),

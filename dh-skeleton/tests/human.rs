@@ -3,6 +3,7 @@
 
 mod common;
 
+use approx::assert_abs_diff_eq;
 use common::config;
 use dh_skeleton::{
     BatchLengths, BatchPositions, BatchRoots, HumanModel, Joint, PoseBatch, RootPose,
@@ -237,12 +238,12 @@ proptest! {
         ];
         for (a, b, len) in bones {
             let d = (at(&j, a) - at(&j, b)).length();
-            prop_assert!((d - len).abs() < 1e-5, "{a}-{b}: {d} vs {len}");
+            prop_assert!(approx::abs_diff_eq!(d, len, epsilon = 1e-5), "{a}-{b}: {d} vs {len}");
         }
         // shoulders and hips stay square to the torso and the pelvis
         let across = at(&j, Joint::LeftShoulder) - at(&j, Joint::RightShoulder);
         let spine = at(&j, Joint::CenterShoulder) - at(&j, Joint::CenterHip);
-        prop_assert!(across.dot(spine).abs() < 1e-5);
+        prop_assert!(approx::abs_diff_eq!(across.dot(spine), 0.0, epsilon = 1e-5));
     }
 
     #[test]
@@ -306,15 +307,16 @@ fn model_metadata() {
     );
     // anatomical limits of human-model.md, in radians
     let lim = model.angle_limits();
-    assert!((lim[0].1 - std::f64::consts::PI).abs() < 1e-12); // shoulder flexion up to 180
-    assert!((lim[3].0 + 5f64.to_radians()).abs() < 1e-12); // elbow from -5
-    assert!((lim[15].1 - 140f64.to_radians()).abs() < 1e-12); // knee up to 140
+    assert_abs_diff_eq!(lim[0].1, std::f64::consts::PI, epsilon = 1e-12); // shoulder flexion up to 180
+    assert_abs_diff_eq!(lim[3].0, -5f64.to_radians(), epsilon = 1e-12); // elbow from -5
+    assert_abs_diff_eq!(lim[15].1, 140f64.to_radians(), epsilon = 1e-12); // knee up to 140
     assert_eq!(lim[0..4], lim[4..8]);
     assert_eq!(lim[12..16], lim[16..20]);
     // Winter's ratios
     let l = HumanModel::default_lengths();
-    assert!((l[2] - 0.186 * 1.70).abs() < 1e-12 && (l[7] - 0.246 * 1.70).abs() < 1e-12);
-    assert!((2.0 * l[1] - 0.259 * 1.70).abs() < 1e-12);
+    assert_abs_diff_eq!(l[2], 0.186 * 1.70, epsilon = 1e-12);
+    assert_abs_diff_eq!(l[7], 0.246 * 1.70, epsilon = 1e-12);
+    assert_abs_diff_eq!(2.0 * l[1], 0.259 * 1.70, epsilon = 1e-12);
     assert_eq!(HumanModel::average_adult_lengths(2.0)[4], 2.0 * 0.288);
     fn send_sync<T: Send + Sync + Clone>() {}
     send_sync::<HumanModel>();

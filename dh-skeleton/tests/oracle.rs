@@ -84,8 +84,8 @@ proptest! {
     fn dh_transform_is_the_eq19_product(
         theta in -7.0f64..7.0, d in -2.0f64..2.0, a in -2.0f64..2.0, alpha in -7.0f64..7.0
     ) {
-        let diff = max_abs_diff(&dh_transform(theta, d, a, alpha), &eq19_product(theta, d, a, alpha));
-        prop_assert!(diff < 1e-12, "diff {diff}");
+        let (m, hand) = (dh_transform(theta, d, a, alpha), eq19_product(theta, d, a, alpha));
+        prop_assert!(approx::abs_diff_eq!(m, hand, epsilon = 1e-12), "{m} vs {hand}");
     }
 
     #[test]
@@ -95,7 +95,7 @@ proptest! {
         tree.fk_reference(&q, &l, &root.matrix(), &mut out).unwrap();
         let hand = hand_fk(&t, &q, &l, &root.matrix());
         for (i, (a, b)) in out.iter().zip(&hand).enumerate() {
-            prop_assert!(max_abs_diff(a, b) < 1e-9, "frame {i}: {a} vs {b}");
+            prop_assert!(approx::abs_diff_eq!(a, b, epsilon = 1e-9), "frame {i}: {a} vs {b}");
         }
     }
 
@@ -163,7 +163,7 @@ proptest! {
         tree.fk_fast(&f32s(&q), &f32s(&l), &root.affine(), &mut fa).unwrap();
         tree.fk_fast(&f32s(&shifted), &f32s(&l), &root.affine(), &mut fb).unwrap();
         for i in 0..tree.frame_count() {
-            prop_assert!(max_abs_diff(&a[i], &b[i]) < 1e-9);
+            prop_assert!(approx::abs_diff_eq!(a[i], b[i], epsilon = 1e-9));
             prop_assert!((fa[i] - fb[i]).length() < 1e-5, "frame {i}: {} vs {}", fa[i], fb[i]);
         }
     }
@@ -184,7 +184,7 @@ proptest! {
                 ResolvedFrame::Dh([_, d, a, _]) => d.hypot(a),
                 ResolvedFrame::Fixed(m) => origin(&m).norm(),
             };
-            prop_assert!((len - expected).abs() < 1e-9, "frame {i}: {len} vs {expected}");
+            prop_assert!(approx::abs_diff_eq!(len, expected, epsilon = 1e-9), "frame {i}: {len} vs {expected}");
         }
     }
 }

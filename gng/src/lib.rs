@@ -82,13 +82,13 @@
 //! # Nearest-node queries
 //!
 //! [`Gng::nearest`] answers one point from the training's own search
-//! structure; [`Gng::nearest_nodes`] answers many, and for a batch of at
-//! least [`KD_TREE_FROM_QUERIES`] points against at least
-//! [`KD_TREE_FROM_NODES`] nodes first builds a k-d tree (crate `kiddo`),
-//! which the measurements in `benches/BENCHMARKS.md` show to be the
-//! fastest there. [`Lookup`] chooses the structure by hand; every choice
-//! gives the same nodes and bit-identical distances, which
-//! `tests/lookup.rs` checks against a brute-force scan.
+//! structure; [`Gng::nearest_nodes`] answers many: from the grid where the
+//! network has one, and from a k-d tree (crate `kiddo`) built for the call
+//! instead of a long linear scan. [`Lookup::KdTree`] asks for the tree,
+//! which wins for queries far from the learned cloud (the measurements
+//! are in the `lookup` module's docs and the `gng` report's `lookup`
+//! field). Every choice gives the same nodes and bit-identical distances,
+//! which `tests/lookup.rs` checks against a brute-force scan.
 //!
 //! # Dependencies
 //!

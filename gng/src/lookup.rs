@@ -4,33 +4,45 @@
 //! One query uses the network's own search structure (the grid or the
 //! linear scan the training keeps in step). Many queries against the same
 //! network can pay for building a k-d tree first (crate `kiddo`); which
-//! structure answers is a [`Lookup`], and [`Lookup::Auto`] picks the one
-//! measured fastest for the sizes at hand (`benches/BENCHMARKS.md`, the
-//! `gng` report's `lookup` fields). Every choice returns the same nodes
+//! structure answers is a [`Lookup`]. Every choice returns the same nodes
 //! and bit-identical distances: the brute-force scan's, ties going to the
 //! node listed first by [`Gng::nodes`].
+//!
+//! What the measurements say (the `gng` report's `lookup` field: 20,000
+//! queries against networks grown on `human20k`, best of several runs):
+//! for query points on the cloud the network learned, the grid is the
+//! fastest at every size (about 3-4 ms at 200-5,000 nodes, the tree
+//! 5-17 ms, the scan 4-78 ms); the tree beats the linear scan from about
+//! 1,000 nodes; for queries spread over the cloud's bounding box (much
+//! empty space, where the grid searches ring after ring of empty cells)
+//! the tree wins from about 1,000 nodes, two to four times faster than
+//! the grid. [`Lookup::Auto`] follows the first finding (the grid where the
+//! network has one, the tree instead of a long linear scan);
+//! [`Lookup::KdTree`] is there for the second.
 
 use crate::gng::{check_points, check_signal};
 use crate::search::linear::Soa;
 use crate::search::tree::NodeTree;
 use crate::{Gng, GngError, NodeId};
 
-/// With at least this many query points (and this many nodes, and unit
-/// distance weights) [`Lookup::Auto`] builds a k-d tree; below, the
-/// network's own index answers.
+/// With at least this many query points (and [`KD_TREE_FROM_NODES`]
+/// nodes searched by a linear scan, and unit distance weights)
+/// [`Lookup::Auto`] builds a k-d tree; otherwise the network's own index
+/// answers. (Building costs about 30 queries' worth.)
 pub const KD_TREE_FROM_QUERIES: usize = 256;
 
-/// See [`KD_TREE_FROM_QUERIES`].
-pub const KD_TREE_FROM_NODES: usize = 64;
+/// See [`KD_TREE_FROM_QUERIES`]: below about 1,000 nodes the linear scan
+/// is as fast as the tree.
+pub const KD_TREE_FROM_NODES: usize = 1000;
 
 /// Which structure answers a batch of nearest-node queries
 /// ([`Gng::nearest_nodes_with`]). The answers are the same whichever it is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Lookup {
-    /// The k-d tree for a batch of at least [`KD_TREE_FROM_QUERIES`] points
-    /// against at least [`KD_TREE_FROM_NODES`] nodes, the network's own
-    /// index otherwise (and always for a network with distance weights
-    /// other than 1).
+    /// The network's own index when it is the grid; when it is the linear
+    /// scan, the k-d tree for a batch of at least [`KD_TREE_FROM_QUERIES`]
+    /// points against at least [`KD_TREE_FROM_NODES`] nodes (a network
+    /// with distance weights other than 1 always uses its own index).
     #[default]
     Auto,
     /// The search structure the training uses (the grid, or the linear
@@ -121,7 +133,8 @@ impl<const D: usize> Gng<D> {
         let lookup = match lookup {
             _ if self.weighted => Lookup::Index,
             Lookup::Auto
-                if points.len() >= KD_TREE_FROM_QUERIES
+                if !self.uses_grid()
+                    && points.len() >= KD_TREE_FROM_QUERIES
                     && self.graph.len() >= KD_TREE_FROM_NODES =>
             {
                 Lookup::KdTree

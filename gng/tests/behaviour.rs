@@ -105,6 +105,6 @@ fn tracking_follows_a_moving_cloud() {
     }
     let cx: f32 = net.nodes().map(|n| n.position()[0]).sum::<f32>() / net.node_count() as f32;
     println!("centroid x {cx} (cloud centre 1.5)");
-    assert!((cx - 1.5).abs() < 0.1, "{cx}");
+    approx::assert_abs_diff_eq!(cx, 1.5, epsilon = 0.1);
     assert!(net.quantisation_error(&frame).unwrap() < 0.02);
 }

@@ -194,7 +194,7 @@ proptest! {
         let (a, b) = (values(&net), ref_values(&reference));
         for (x, y) in a.iter().zip(&b) {
             for (u, v) in [(x.0, y.0), (x.1, y.1)] {
-                prop_assert!((u - v).abs() <= 1e-5 * u.abs().max(v.abs()) + 1e-30, "{} vs {}", u, v);
+                prop_assert!(approx::relative_eq!(u, v, epsilon = 1e-30, max_relative = 1e-5), "{} vs {}", u, v);
             }
         }
     }

@@ -104,8 +104,8 @@ mod tests {
     fn minima_are_zero_where_documented() {
         assert_eq!(sphere(&[0.0; 5]), 0.0);
         assert_eq!(rosenbrock(&[1.0; 5]), 0.0);
-        assert!(rastrigin(&[0.0; 5]).abs() < 1e-12);
+        approx::assert_abs_diff_eq!(rastrigin(&[0.0; 5]), 0.0, epsilon = 1e-12);
         assert_eq!(rosenbrock(&[0.0, 0.0]), 1.0);
-        assert!((rastrigin(&[0.5]) - 20.25).abs() < 1e-12);
+        approx::assert_abs_diff_eq!(rastrigin(&[0.5]), 20.25, epsilon = 1e-12);
     }
 }

@@ -240,7 +240,7 @@ mod tests {
             let mut x = [0.9, 0.1];
             let mut v = [0.3, -0.4];
             kernel.step(Boundary::Reflect, FREE, &mut x, &mut v, &p, &g, r, &s);
-            assert!((x[0] - 0.8).abs() < 1e-12 && (x[1] - 0.3).abs() < 1e-12);
+            approx::assert_abs_diff_eq!(x[..], [0.8, 0.3][..], epsilon = 1e-12);
             assert_eq!(v, [-0.3, 0.4]);
         }
     }

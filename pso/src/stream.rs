@@ -174,8 +174,9 @@ mod tests {
             }
         }
         let m = (2 * LANES * steps) as f64;
-        assert!((sum / m - 0.5).abs() < 6.0 * (1.0 / 12.0 / m).sqrt());
+        // six standard deviations of the mean of m uniform draws
+        approx::assert_abs_diff_eq!(sum / m, 0.5, epsilon = 6.0 * (1.0 / 12.0 / m).sqrt());
         let share = low as f64 / m;
-        assert!((share - 0.25).abs() < 6.0 * (0.25 * 0.75 / m).sqrt());
+        approx::assert_abs_diff_eq!(share, 0.25, epsilon = 6.0 * (0.25 * 0.75 / m).sqrt());
     }
 }

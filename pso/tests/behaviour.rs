@@ -249,7 +249,7 @@ fn warm_start_stays_around_the_centre_and_keeps_it() {
     let first = &p.batches[0];
     assert_eq!(&first[..3], &center);
     for x in first.chunks_exact(3) {
-        assert!((x[0] - 0.5).abs() <= 0.1);
+        approx::assert_abs_diff_eq!(x[0], 0.5, epsilon = 0.1);
         // clamped at the lower bound -1
         assert!((-1.0..=-0.85).contains(&x[1]));
         assert_eq!(x[2], 0.0);

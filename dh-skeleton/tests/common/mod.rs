@@ -187,8 +187,3 @@ pub fn translation(x: f64, y: f64, z: f64) -> Matrix4<f64> {
 pub fn eq19_product(theta: f64, d: f64, a: f64, alpha: f64) -> Matrix4<f64> {
     rz(theta) * translation(0.0, 0.0, d) * translation(a, 0.0, 0.0) * rx(alpha)
 }
-
-/// Largest entry-wise difference.
-pub fn max_abs_diff(a: &Matrix4<f64>, b: &Matrix4<f64>) -> f64 {
-    (a - b).abs().max()
-}

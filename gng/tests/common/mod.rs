@@ -75,8 +75,10 @@ pub fn assert_close(a: &[(f32, f32)], b: &[(f32, f32)], rel: f32) {
     assert_eq!(a.len(), b.len());
     for (k, (x, y)) in a.iter().zip(b).enumerate() {
         for (u, v) in [(x.0, y.0), (x.1, y.1)] {
-            let tol = rel * u.abs().max(v.abs()) + 1e-30;
-            assert!((u - v).abs() <= tol, "node {k}: {u} vs {v}");
+            assert!(
+                approx::relative_eq!(u, v, epsilon = 1e-30, max_relative = rel),
+                "node {k}: {u} vs {v}"
+            );
         }
     }
 }
