@@ -20,6 +20,9 @@
 //!   lengths, 15 joints plus `head`, rib points, anatomical limits, Winter's
 //!   average-adult lengths); [`Joint`] names its joints.
 //!
+//! The model's table, conventions and sources are in the workspace's
+//! `docs/human-model.md`; "ERRATA item n" is item n of `docs/errata.md`.
+//!
 //! FK writes into the caller's buffer: no allocation, no locks, no state in
 //! the model.
 //!

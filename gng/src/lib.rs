@@ -9,6 +9,9 @@
 //! error, every-`lambda` or threshold insertion, the new node's error as a
 //! parameter, the utility criterion as Fritzke and Toda define it).
 //!
+//! "ERRATA n" in these docs is item n of the workspace's `docs/errata.md`,
+//! which says what the paper prints, what this crate does instead, and why.
+//!
 //! Speed comes from Fišer, Faigl & Kulich (2013), "Growing neural gas
 //! efficiently": an exact nearest/second-nearest search on a uniform grid
 //! that grows with the network (a SIMD-friendly linear scan for small

@@ -8,6 +8,8 @@
 //! (eqs. 20-21); its literal eq. 20 (no inertia, ERRATA 12) is the opt-in
 //! preset [`PsoParams::paper_eq20`].
 //!
+//! ("ERRATA n" is item n of the workspace's `docs/errata.md`.)
+//!
 //! - **Problem apart from solver**: implement [`Problem`] (dimension, bounds,
 //!   cost; optionally [`Problem::cost_batch`] to evaluate the whole swarm in
 //!   one call, and [`Problem::cost_batch_below`] to stop evaluating a
