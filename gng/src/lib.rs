@@ -88,9 +88,9 @@
 //! structure; [`Gng::nearest_nodes`] answers many: from the grid where the
 //! network has one, and from a k-d tree (crate `kiddo`) built for the call
 //! instead of a long linear scan. [`Lookup::KdTree`] asks for the tree,
-//! which wins for queries far from the learned cloud (the measurements
-//! are in the `lookup` module's docs and the `gng` report's `lookup`
-//! field). Every choice gives the same nodes and bit-identical distances,
+//! which wins for queries away from the learned cloud (the measurements
+//! are in [`Lookup`]'s docs and the `gng` report's `lookup` field).
+//! Every choice gives the same nodes and bit-identical distances,
 //! which `tests/lookup.rs` checks against a brute-force scan.
 //!
 //! # Dependencies

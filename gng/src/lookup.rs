@@ -7,18 +7,6 @@
 //! structure answers is a [`Lookup`]. Every choice returns the same nodes
 //! and bit-identical distances: the brute-force scan's, ties going to the
 //! node listed first by [`Gng::nodes`].
-//!
-//! What the measurements say (the `gng` report's `lookup` field: 20,000
-//! queries against networks grown on `human20k`, best of several runs):
-//! for query points on the cloud the network learned, the grid is the
-//! fastest at every size (about 3-4 ms at 200-5,000 nodes, the tree
-//! 5-17 ms, the scan 4-78 ms); the tree beats the linear scan from about
-//! 1,000 nodes; for queries spread over the cloud's bounding box (much
-//! empty space, where the grid searches ring after ring of empty cells)
-//! the tree wins from about 1,000 nodes, two to four times faster than
-//! the grid. [`Lookup::Auto`] follows the first finding (the grid where the
-//! network has one, the tree instead of a long linear scan);
-//! [`Lookup::KdTree`] is there for the second.
 
 use crate::gng::{check_points, check_signal};
 use crate::search::linear::Soa;
@@ -37,6 +25,18 @@ pub const KD_TREE_FROM_NODES: usize = 1000;
 
 /// Which structure answers a batch of nearest-node queries
 /// ([`Gng::nearest_nodes_with`]). The answers are the same whichever it is.
+///
+/// What the measurements say (the `gng` report's `lookup` field: 20,000
+/// queries against networks grown on `human20k`, best of several runs):
+/// for query points on the cloud the network learned, the grid is the
+/// fastest at every size (about 3-4 ms at 200-5,000 nodes, the tree
+/// 5-17 ms, the scan 4-78 ms); the tree beats the linear scan from about
+/// 1,000 nodes; for queries spread over the cloud's bounding box (much
+/// empty space, where the grid searches ring after ring of empty cells)
+/// the tree wins from about 1,000 nodes, two to four times faster than
+/// the grid. [`Lookup::Auto`] follows the first finding (the grid where the
+/// network has one, the tree instead of a long linear scan);
+/// [`Lookup::KdTree`] is there for the second.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Lookup {
     /// The network's own index when it is the grid; when it is the linear

@@ -1152,7 +1152,7 @@ impl Segments {
     }
 
     fn push(&mut self, s: &Segment) {
-        if self.len % 8 == 0 {
+        if self.len.is_multiple_of(8) {
             self.groups.push(SegmentGroup::EMPTY);
         }
         let k = self.len % 8;

@@ -38,7 +38,7 @@ fn image(w: u32, h: u32, seed: u16) -> DepthImage {
 fn joints(frame: usize) -> JointSet {
     let mut s = JointSet::default();
     for (i, j) in Joint::ALL.iter().enumerate() {
-        if (i + frame) % 5 != 0 {
+        if !(i + frame).is_multiple_of(5) {
             s.set(
                 *j,
                 Vec3::new(0.1 * i as f32, -0.33 * frame as f32, 2.0 + 1e-3 * i as f32),
