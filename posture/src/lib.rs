@@ -52,3 +52,8 @@ pub use skeleton::{JointSet, Skeleton};
 pub use tracker::{
     CheckedTrackerParams, Fit, TrackStatus, Tracker, TrackerParams, TrackerParamsError,
 };
+
+/// The README's example, run as a doctest (so the README cannot go stale).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -8,6 +8,8 @@
 //! (eqs. 20-21); its literal eq. 20 (no inertia, ERRATA 12) is the opt-in
 //! preset [`PsoParams::paper_eq20`].
 //!
+//! ("ERRATA n" is item n of the workspace's `docs/errata.md`.)
+//!
 //! - **Problem apart from solver**: implement [`Problem`] (dimension, bounds,
 //!   cost; optionally [`Problem::cost_batch`] to evaluate the whole swarm in
 //!   one call, and [`Problem::cost_batch_below`] to stop evaluating a
@@ -84,3 +86,8 @@ pub use params::{Boundary, PsoParams, Topology, VelocityLimit};
 pub use problem::{FnProblem, Problem};
 pub use result::{Control, IterationInfo, PsoResult, Termination};
 pub use solver::Pso;
+
+/// The README's example, run as a doctest (so the README cannot go stale).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

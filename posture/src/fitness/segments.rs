@@ -178,7 +178,7 @@ impl Segments {
     }
 
     pub(crate) fn push(&mut self, s: &Segment) {
-        if self.len % 8 == 0 {
+        if self.len.is_multiple_of(8) {
             self.groups.push(SegmentGroup::EMPTY);
         }
         let k = self.len % 8;
