@@ -9,6 +9,9 @@
 //! error, every-`lambda` or threshold insertion, the new node's error as a
 //! parameter, the utility criterion as Fritzke and Toda define it).
 //!
+//! "ERRATA n" in these docs is item n of the workspace's `docs/errata.md`,
+//! which says what the paper prints, what this crate does instead, and why.
+//!
 //! Speed comes from Fišer, Faigl & Kulich (2013), "Growing neural gas
 //! efficiently": an exact nearest/second-nearest search on a uniform grid
 //! that grows with the network (a SIMD-friendly linear scan for small
@@ -43,9 +46,11 @@
 //!
 //! Where the paper's text is literally wrong its form is still available:
 //! threshold insertion ([`Insertion::ErrorThreshold`], ERRATA 3) and
-//! `E_r = 0.1 (E_q + E_f)` ([`Inherit::ScaledSum`], ERRATA 4); the eq. 24-25
-//! node weight comes as printed ([`NodeWeight::Degree`]) and inverted
-//! ([`NodeWeight::InverseDegree`], ERRATA 15).
+//! `E_r = 0.1 (E_q + E_f)` ([`Inherit::ScaledSum`], ERRATA 4).
+//!
+//! The node weights of the paper's fitness (eqs. 24-25, by degree or
+//! inverse degree, ERRATA 15) are not here: they belong to the fitness,
+//! and `posture` computes them from [`NodeRef::degree`] (see CHANGELOG.md).
 //!
 //! # Tracking
 //!
@@ -77,13 +82,32 @@
 //! the smaller node index). Node handles ([`NodeId`]) are generational: a
 //! handle to a removed node returns `None`, never another node.
 //!
-//! Dependencies: `rand` (the caller's RNG drives sampling), `thiserror`
-//! (the error enum), `serde` (optional, feature `serde`: snapshots and
-//! parameters).
+//! # Nearest-node queries
+//!
+//! [`Gng::nearest`] answers one point from the training's own search
+//! structure; [`Gng::nearest_nodes`] answers many: from the grid where the
+//! network has one, and from a k-d tree (crate `kiddo`) built for the call
+//! instead of a long linear scan. [`Lookup::KdTree`] asks for the tree,
+//! which wins for queries away from the learned cloud (the measurements
+//! are in [`Lookup`]'s docs and the `gng` report's `lookup` field).
+//! Every choice gives the same nodes and bit-identical distances,
+//! which `tests/lookup.rs` checks against a brute-force scan.
+//!
+//! # Dependencies
+//!
+//! - `rand`: the caller's RNG draws the signals.
+//! - `thiserror`: the error enum.
+//! - `kiddo`: the k-d tree behind batches of nearest-node queries. It is
+//!   not the search inside the learning loop, where every signal moves a
+//!   few nodes: there a tree would remove and re-add each of them, which
+//!   alone costs more than a whole step with the grid (measured by the
+//!   `gng` report's `kdtree_in_loop_us_per_signal`).
+//! - `serde` (optional, feature `serde`): snapshots and parameters.
 
 mod error;
 mod gng;
 mod graph;
+mod lookup;
 mod params;
 pub mod reference;
 mod scan;
@@ -94,7 +118,13 @@ mod view;
 
 pub use crate::error::GngError;
 pub use crate::gng::{Gng, Gng2, Gng3, COORD_LIMIT};
+pub use crate::lookup::{Lookup, NearestNode, KD_TREE_FROM_NODES, KD_TREE_FROM_QUERIES};
 pub use crate::params::{GngParams, Inherit, Insertion, Metric, Search, UtilityParams};
 pub use crate::snapshot::{NodeSnapshot, Snapshot};
 pub use crate::train::{Stop, TrainSummary, NODES_SIGNAL_BUDGET};
-pub use crate::view::{EdgeRef, NodeId, NodeRef, NodeWeight};
+pub use crate::view::{EdgeRef, NodeId, NodeRef};
+
+/// The README's example, run as a doctest (so the README cannot go stale).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -21,7 +21,7 @@ mod sequence;
 mod skeleton;
 pub mod tracker;
 
-pub use camera::Intrinsics;
+pub use camera::{Intrinsics, MAX_IMAGE_SIDE};
 pub use condition::{
     estimate_floor, estimate_floor_seeded, Classification, CloudSummary, FallConfirmation,
     FallDetector, FallEvent, FallParams, FallSource, FloorEstimate, FloorParams, Observation,
@@ -44,7 +44,16 @@ pub use sequence::{
     write_labels_csv, write_meta, ConvertOptions, ConvertSummary, RawFrame, Sequence, SequenceMeta,
     SequenceWriter, JOINTS_HEADER, LABELS_HEADER,
 };
+pub use sequence::{
+    push_joint_rows, push_label_row, read_depth_png_sized, FPS_RANGE, MAX_COORDINATE,
+    MAX_PNG_PIXELS, MAX_PNG_SIDE,
+};
 pub use skeleton::{JointSet, Skeleton};
 pub use tracker::{
     CheckedTrackerParams, Fit, TrackStatus, Tracker, TrackerParams, TrackerParamsError,
 };
+
+/// The README's example, run as a doctest (so the README cannot go stale).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
