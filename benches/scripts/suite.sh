@@ -80,9 +80,11 @@ run_one() {
     python3 benches/scripts/suite_gap.py "$dir/seq" 90 60
   fi
   skip=30; [ "$variant" = notpose ] && skip=0
-  "$track_bin" evaluate "$dir/seq" --out "$dir/track" --skip "$skip" --quiet > "$dir/eval.json"
+  # a run that fails is scored as one that found nobody (every joint a miss)
+  "$track_bin" evaluate "$dir/seq" --out "$dir/track" --skip "$skip" --quiet > "$dir/eval.json" \
+    || echo '{"failed": true}' > "$dir/eval.json"
 }
 export -f run_one
 export out bin track_bin root
-tr '\n' '\0' < "$variants" | xargs -0 -P "${JOBS:-2}" -I{} bash -c 'run_one "$1"' _ {}
+tr '\n' '\0' < "$variants" | xargs -0 -P "${JOBS:-2}" -I{} bash -c 'run_one "$1"' _ {} || true
 python3 benches/scripts/suite_table.py "$out" | tee "$out/table.md"

@@ -71,7 +71,12 @@ def run_stats(variant, name):
     lt = read_labels(os.path.join(base, "seq", "labels.csv"))
     le = read_labels(os.path.join(base, "track", "labels.csv"))
     lab = [(lt[f], le.get(f)) for f in lt if f >= skip and lt[f] != "falling"]
-    ev = json.load(open(os.path.join(base, "eval.json")))
+    try:
+        ev = json.load(open(os.path.join(base, "eval.json")))
+    except ValueError:
+        ev = {"failed": True}
+    if ev.get("failed"):
+        print(f"| {variant} | {name} | the tool failed: scored as nobody found |")
     return {"errs": errs, "scored": scored, "correct": correct, "per_frame": per_frame,
             "labels": lab, "ms": ev.get("ms_per_frame_median"), "p95": ev.get("ms_per_frame_p95"),
             "falls": len(ev.get("falls", [])), "frames": len(per_frame)}
