@@ -19,7 +19,7 @@
 //! | q13–q16 | left leg, from `center_hip` at `+l6` | hip flexion (forward), abduction, internal rotation; knee flexion |
 //! | q17–q20 | right leg, at `-l6` | the same, mirrored |
 //!
-//! Each limb is the template of `human-model.md`: a fixed base frame at the
+//! Each limb is the template of `docs/human-model.md`: a fixed base frame at the
 //! shoulder or hip with z along the body's -y and x down the limb, then
 //!
 //! | row | motion | sign left / right | offset | d | a | alpha |
@@ -84,7 +84,7 @@ const fn deg(lo: f64, hi: f64) -> (f64, f64) {
     )
 }
 
-/// Anatomical ranges of `human-model.md` (VA 38 CFR 4.71a; Soucie et al. 2011).
+/// Anatomical ranges of `docs/human-model.md` (VA 38 CFR 4.71a; Soucie et al. 2011).
 const ARM_LIMITS: [(f64, f64); 4] = [
     deg(-50.0, 180.0),
     deg(-30.0, 180.0),
@@ -310,7 +310,7 @@ impl HumanModel {
     }
 
     /// Per-angle anatomical limits `(min, max)` in radians, for `q1..q20`,
-    /// from `human-model.md` (US VA 38 CFR 4.71a; Soucie et al. 2011). These
+    /// from `docs/human-model.md` (US VA 38 CFR 4.71a; Soucie et al. 2011). These
     /// are the anatomical ranges, not relaxed: an optimiser should widen each
     /// bound by 5–10° to absorb sensor noise.
     #[must_use]
