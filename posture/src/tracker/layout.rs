@@ -111,6 +111,14 @@ pub(super) fn standing(root_pos: Vec3, scales: &[f32; N_LENGTHS]) -> Full {
     full
 }
 
+/// Exchanges the left and right arms' angles (the model's sides mirror
+/// each other, so the same angles on the other side are the mirror image).
+pub(super) fn swap_arms(full: &mut Full) {
+    for (a, b) in LIMBS[0].into_iter().zip(LIMBS[1]) {
+        full.swap(a, b);
+    }
+}
+
 /// Exchanges the left and right legs' angles.
 pub(super) fn swap_legs(full: &mut Full) {
     let [left, right] = LEGS.map(|l| LIMBS[l]);

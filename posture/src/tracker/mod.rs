@@ -47,6 +47,7 @@
 mod arms;
 mod fit;
 mod fresh;
+mod front;
 mod layout;
 mod memory;
 mod params;
@@ -187,9 +188,21 @@ impl Tracker {
                     if let Some(h) = height_hint.filter(|h| h.is_finite()) {
                         m.size = BodySize::of_height(h);
                     }
-                    search.initial_step(&m, centroid)?
+                    let fit = search.initial_step(&m, centroid)?;
+                    search.prefer_front(fit, TrackStatus::Initialised)?
                 } else if start.lost || start.prev.is_none() {
-                    search.reacquire(&start, centroid)?
+                    let unknown = start
+                        .heading_window(
+                            self.engine.params.heading_memory,
+                            self.engine.params.heading_window_deg.to_radians(),
+                        )
+                        .is_none();
+                    let fit = search.reacquire(&start, centroid)?;
+                    if unknown {
+                        search.prefer_front(fit, TrackStatus::Reacquired)?
+                    } else {
+                        fit
+                    }
                 } else {
                     search.predict(&start, centroid)?
                 }

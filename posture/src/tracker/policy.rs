@@ -57,6 +57,18 @@ pub(super) fn standing_beats_tpose(standing: f32, tpose: f32) -> bool {
     standing < STANDING_START_RATIO * tpose
 }
 
+/// A fresh fit facing the camera replaces the same fit turned away (see
+/// `front.rs`) unless it costs more than this times as much: the two differ
+/// by little more than the fitness's noise when the evidence cannot tell
+/// front from back.
+pub(super) const FRONT_COST_RATIO: f32 = 1.15;
+
+/// Whether the facing refit of a fresh fit turned away (`front`) replaces
+/// it (`away`): unless clearly dearer ([`FRONT_COST_RATIO`]).
+pub(super) fn front_is_kept(front: f32, away: f32) -> bool {
+    front.is_finite() && front <= FRONT_COST_RATIO * away
+}
+
 /// Whether a fit turned about for walking backwards (`turned`) replaces the
 /// unturned one (`fit`): unless clearly dearer ([`WALK_FLIP_COST_RATIO`]).
 pub(super) fn turned_is_kept(turned: f32, fit: f32) -> bool {
