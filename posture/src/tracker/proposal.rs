@@ -178,3 +178,57 @@ pub(super) fn reach_with_arm(
     }
     best
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fitness::NodeWeighting;
+    use dh_skeleton::HumanModel;
+
+    /// The fitted points of angles `q` for a 1.75 m adult 3 m in front of
+    /// the camera.
+    fn posed(body: &BodyModel, q: &[f32; N_ANGLES]) -> Vec<Vec3> {
+        let l = HumanModel::average_adult_lengths(1.75).map(|v| v as f32);
+        let root = [0.0, 0.0, 3.0, 0.0, 0.0, 0.0];
+        let mut pts = vec![Vec3::ZERO; body.point_count()];
+        body.points(q, &l, &root, &mut Vec::new(), &mut pts);
+        pts
+    }
+
+    #[test]
+    fn nodes_where_a_raised_arm_would_be_propose_that_arm_and_ik_reaches_them() {
+        let body = BodyModel::new(Vec3::NEG_Y);
+        let q = [0.0f32; N_ANGLES];
+        let pts = posed(&body, &q);
+        // the body's joints as nodes (explained), and three nodes along the
+        // left arm raised 0.8 rad sideways (which nothing explains)
+        let mut raised = q;
+        raised[1] = 0.8; // left shoulder abduction
+        let up = posed(&body, &raised);
+        let hand = up[Joint::LeftHand.index()].lerp(up[body.extremity_point(0)], HAND_POINT);
+        let elbow = up[Joint::LeftElbow.index()];
+        let mut nodes: Vec<Vec3> = pts[..16].to_vec();
+        nodes.extend([hand, elbow.lerp(hand, 0.5), elbow.lerp(hand, 0.8)]);
+        let degrees = vec![2; nodes.len()];
+        let ev = Evidence::new(&nodes, &degrees, NodeWeighting::Uniform, None).unwrap();
+        let proposals = arm_proposals(&body, 1.75, &pts, &ev);
+        assert_eq!(proposals.len(), 1, "{proposals:?}");
+        assert_eq!(proposals[0].limb, 0);
+        let target = proposals[0].target;
+        assert!((target - hand).length() < 1e-6, "{target} vs {hand}");
+        // inverse kinematics moves the left arm's angles only, to the node
+        let limits = HumanModel::new()
+            .angle_limits()
+            .map(|(a, b)| (a as f32, b as f32));
+        let lo = limits.map(|(a, _)| a);
+        let hi = limits.map(|(_, b)| b);
+        let l = HumanModel::average_adult_lengths(1.75).map(|v| v as f32);
+        let root = [0.0, 0.0, 3.0, 0.0, 0.0, 0.0];
+        let arm = [0, 1, 2, 3];
+        let (reached, left) = reach_with_arm(&body, (&q, &l, &root), 0, &arm, (&lo, &hi), target);
+        assert!(left < 0.03, "{left} m left");
+        assert_eq!(reached[4..], q[4..]);
+        // with the arm where the nodes are, nothing is proposed
+        assert!(arm_proposals(&body, 1.75, &posed(&body, &reached), &ev).is_empty());
+    }
+}
