@@ -21,8 +21,8 @@ use posture::{Joint, JointSet};
 pub const HEAD_CENTRE_ABOVE_HEAD_BONE: f64 = 0.10;
 
 /// Where the sequence format's hand joint (the centre of the palm) lies on
-/// the hand: this share of the way from the wrist to [`lm::HAND_TIP`] (the
-/// middle finger's second knuckle, the head of its middle phalanx). The
+/// the hand: this share of the way from the wrist to the middle finger's
+/// second knuckle (the head of its middle phalanx). The
 /// palm's centre is about 45 % of the way from the wrist to the tip of the
 /// middle finger (the sequence format), and the second knuckle about 75 %:
 /// 0.45 / 0.75 = 0.6, 9.4 cm from the wrist on the 1.87 m CMU rig.
