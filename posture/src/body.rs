@@ -158,6 +158,34 @@ pub const WAIST_RIB_INSET: f32 = 0.65;
 /// 0.246 H (Winter's foot length 0.152 H less the heel behind the ankle).
 pub const FOOT_PER_SHANK: f32 = 0.45;
 
+/// The links between the model's joints (from, to, body part), in the
+/// order the fitness sums them; the flanks and the extremities follow (see
+/// [`BodyModel::new`]).
+const JOINT_LINKS: [(Joint, Joint, LinkKind); 14] = [
+    (Joint::CenterShoulder, Joint::Head, LinkKind::Head),
+    (
+        Joint::CenterShoulder,
+        Joint::LeftShoulder,
+        LinkKind::ShoulderGirdle,
+    ),
+    (
+        Joint::CenterShoulder,
+        Joint::RightShoulder,
+        LinkKind::ShoulderGirdle,
+    ),
+    (Joint::CenterHip, Joint::CenterShoulder, LinkKind::Spine),
+    (Joint::CenterHip, Joint::LeftHip, LinkKind::Pelvis),
+    (Joint::CenterHip, Joint::RightHip, LinkKind::Pelvis),
+    (Joint::LeftShoulder, Joint::LeftElbow, LinkKind::UpperArm),
+    (Joint::LeftElbow, Joint::LeftHand, LinkKind::Forearm),
+    (Joint::RightShoulder, Joint::RightElbow, LinkKind::UpperArm),
+    (Joint::RightElbow, Joint::RightHand, LinkKind::Forearm),
+    (Joint::LeftHip, Joint::LeftKnee, LinkKind::Thigh),
+    (Joint::LeftKnee, Joint::LeftFoot, LinkKind::Shank),
+    (Joint::RightHip, Joint::RightKnee, LinkKind::Thigh),
+    (Joint::RightKnee, Joint::RightFoot, LinkKind::Shank),
+];
+
 impl BodyModel {
     /// The paper's human model with base orientation "upright, facing the
     /// camera" for a scene whose up direction (camera frame) is `up`.
@@ -169,78 +197,14 @@ impl BodyModel {
         let ribs: Vec<usize> = model.rib_frames().to_vec();
         point_frames.extend_from_slice(&ribs);
         let j = |joint: Joint| joint.index();
-        let mut links = vec![
-            Link {
-                from: j(Joint::CenterShoulder),
-                to: j(Joint::Head),
-                kind: LinkKind::Head,
-            },
-            Link {
-                from: j(Joint::CenterShoulder),
-                to: j(Joint::LeftShoulder),
-                kind: LinkKind::ShoulderGirdle,
-            },
-            Link {
-                from: j(Joint::CenterShoulder),
-                to: j(Joint::RightShoulder),
-                kind: LinkKind::ShoulderGirdle,
-            },
-            Link {
-                from: j(Joint::CenterHip),
-                to: j(Joint::CenterShoulder),
-                kind: LinkKind::Spine,
-            },
-            Link {
-                from: j(Joint::CenterHip),
-                to: j(Joint::LeftHip),
-                kind: LinkKind::Pelvis,
-            },
-            Link {
-                from: j(Joint::CenterHip),
-                to: j(Joint::RightHip),
-                kind: LinkKind::Pelvis,
-            },
-            Link {
-                from: j(Joint::LeftShoulder),
-                to: j(Joint::LeftElbow),
-                kind: LinkKind::UpperArm,
-            },
-            Link {
-                from: j(Joint::LeftElbow),
-                to: j(Joint::LeftHand),
-                kind: LinkKind::Forearm,
-            },
-            Link {
-                from: j(Joint::RightShoulder),
-                to: j(Joint::RightElbow),
-                kind: LinkKind::UpperArm,
-            },
-            Link {
-                from: j(Joint::RightElbow),
-                to: j(Joint::RightHand),
-                kind: LinkKind::Forearm,
-            },
-            Link {
-                from: j(Joint::LeftHip),
-                to: j(Joint::LeftKnee),
-                kind: LinkKind::Thigh,
-            },
-            Link {
-                from: j(Joint::LeftKnee),
-                to: j(Joint::LeftFoot),
-                kind: LinkKind::Shank,
-            },
-            Link {
-                from: j(Joint::RightHip),
-                to: j(Joint::RightKnee),
-                kind: LinkKind::Thigh,
-            },
-            Link {
-                from: j(Joint::RightKnee),
-                to: j(Joint::RightFoot),
-                kind: LinkKind::Shank,
-            },
-        ];
+        let mut links: Vec<Link> = JOINT_LINKS
+            .iter()
+            .map(|&(from, to, kind)| Link {
+                from: from.index(),
+                to: to.index(),
+                kind,
+            })
+            .collect();
         // Flanks: hip side to shoulder side through the rib points when the
         // model has them, otherwise straight.
         let left_side = [j(Joint::LeftHip), j(Joint::LeftShoulder)];
