@@ -25,6 +25,17 @@ pub enum Error {
         /// What was wrong.
         reason: String,
     },
+    /// A recorded skeleton file (MSR Action3D, UTKinect) that cannot be
+    /// read as one.
+    #[error("{path}{}: bad skeleton file: {reason}", .line.map(|l| format!(":{l}")).unwrap_or_default())]
+    Joints {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line number, where one line is at fault.
+        line: Option<usize>,
+        /// What was wrong.
+        reason: String,
+    },
     /// A BVH hierarchy that lacks a bone the 16-joint mapping needs.
     #[error("{path}: BVH skeleton cannot be mapped to the 16 joints: {reason}")]
     BvhBones {

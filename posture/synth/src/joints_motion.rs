@@ -90,10 +90,12 @@ pub struct JointMotion {
     skipped: usize,
 }
 
+/// The error for a bad skeleton file, at 1-based `line` when one line is at
+/// fault (0: the file as a whole).
 fn bad(path: &Path, line: usize, reason: String) -> Error {
-    Error::Bvh {
+    Error::Joints {
         path: path.to_path_buf(),
-        line,
+        line: (line > 0).then_some(line),
         reason,
     }
 }
@@ -205,7 +207,7 @@ fn parse_msr(text: &str, path: &Path) -> Result<Vec<Kinect20>, Error> {
     if rows.len() % 20 != 0 {
         return Err(bad(
             path,
-            rows.len(),
+            0,
             format!("{} joint rows, not a multiple of 20", rows.len()),
         ));
     }
@@ -364,6 +366,15 @@ mod tests {
         assert!(JointMotion::parse(&short, JointsFormat::MsrAction3d, Path::new("a")).is_err());
         let nan = msr_frame().replacen("-0.37", "nan", 1);
         assert!(JointMotion::parse(&nan, JointsFormat::MsrAction3d, Path::new("a")).is_err());
+    }
+
+    #[test]
+    fn a_bad_row_is_a_skeleton_file_error_naming_its_line() {
+        let nan = msr_frame().replacen("-0.01", "nan", 1);
+        match JointMotion::parse(&nan, JointsFormat::MsrAction3d, Path::new("a.txt")) {
+            Err(Error::Joints { line, .. }) => assert_eq!(line, Some(2)),
+            other => panic!("{other:?}"),
+        }
     }
 
     #[test]
