@@ -7,14 +7,19 @@
 //! joint on the right, for as long as the person stays. People mostly face
 //! a camera that watches them, so a fresh fit turned away is also refitted
 //! facing the camera, and that is kept unless the evidence clearly says
-//! otherwise.
+//! otherwise. The same holds for a tracked person whose fit turned the
+//! wrong way through side-on: a fit with its back to the camera is refitted
+//! facing it every few frames, unless the person was seen walking forwards
+//! that way.
 
 use std::f32::consts::PI;
 
+use glam::Vec3;
+
 use super::layout::{swap_arms, swap_legs, HEADING};
 use super::memory::Candidate;
-use super::policy::front_is_kept;
-use super::search::{Reach, Searcher};
+use super::policy::{front_is_kept, walks_forwards};
+use super::search::{facing, Reach, Searcher};
 use super::TrackStatus;
 use crate::Error;
 
@@ -33,6 +38,42 @@ fn wrap(a: f32) -> f32 {
 }
 
 impl Searcher<'_> {
+    /// The tracked fit `fit`, or its facing refit (see [`Self::prefer_front`])
+    /// when it has its back to the camera, the last try is at least
+    /// [`super::TrackerParams::front_every`] frames old and the person was
+    /// not seen walking forwards with their back to the camera (the walk of
+    /// [`super::TrackerParams::walk_flip_distance`] over the memory's
+    /// window). A kept refit starts a new velocity.
+    pub fn face_camera(&mut self, mut fit: Candidate) -> Result<Candidate, Error> {
+        let params = &self.engine.params;
+        let every = params.front_every;
+        if every == 0 || fit.status != TrackStatus::Tracked {
+            return Ok(fit);
+        }
+        if wrap(fit.full[HEADING]).abs() <= TURNED_AWAY {
+            fit.memory.away_walked = false;
+            return Ok(fit);
+        }
+        let body = &self.engine.body;
+        let (forward, _) = facing(body, &fit.full);
+        let up = body.base() * Vec3::Z;
+        let limit = params.walk_flip_distance;
+        if limit > 0.0 && walks_forwards(&fit.memory.walk, up, forward, limit) {
+            fit.memory.away_walked = true;
+        }
+        if fit.memory.away_walked || fit.memory.since_front < every {
+            return Ok(fit);
+        }
+        fit.memory.since_front = 0;
+        let turned = fit.full;
+        let mut kept = self.prefer_front(fit, TrackStatus::Tracked)?;
+        if kept.full != turned {
+            kept.memory.prev2 = None;
+            kept.memory.walk.clear();
+        }
+        Ok(kept)
+    }
+
     /// The fresh fit `fit`, or, when it is turned away from the camera, its
     /// mirror image facing the camera refitted by a wide staged search,
     /// when that costs at most [`super::policy::FRONT_COST_RATIO`] times as

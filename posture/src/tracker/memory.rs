@@ -38,6 +38,12 @@ pub(super) struct Memory {
     pub since_trusted: usize,
     /// Root positions of the recent tracked frames (walking direction).
     pub walk: VecDeque<Vec3>,
+    /// Frames since a tracked fit turned away was last refitted facing the
+    /// camera (see `front.rs`).
+    pub since_front: usize,
+    /// Whether the person was seen walking forwards with their back to the
+    /// camera since they last faced it: their back is then trusted.
+    pub away_walked: bool,
 }
 
 impl Default for Memory {
@@ -53,6 +59,8 @@ impl Default for Memory {
             last_heading: None,
             since_trusted: 0,
             walk: VecDeque::new(),
+            since_front: 0,
+            away_walked: false,
         }
     }
 }
@@ -78,6 +86,7 @@ impl Memory {
     pub fn next_frame(&self) -> Memory {
         Memory {
             since_trusted: self.since_trusted.saturating_add(1),
+            since_front: self.since_front.saturating_add(1),
             ..self.clone()
         }
     }
@@ -190,6 +199,7 @@ impl Memory {
             last_heading: None,
             lost: false,
             walk: VecDeque::new(),
+            away_walked: false,
             ..self.clone()
         }
     }

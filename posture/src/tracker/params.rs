@@ -133,6 +133,14 @@ pub struct TrackerParams {
     pub walk_flip_distance: f32,
     /// Tracked frames over which the walking direction is measured.
     pub walk_window: usize,
+    /// While a tracked fit has its back to the camera, every this many
+    /// frames it is also refitted as its mirror image facing the camera,
+    /// kept unless clearly dearer (see the tracker's `front.rs`): the
+    /// fitness sees front and back alike, and a local search that turned
+    /// the wrong way through side-on tracks a mirrored body from then on.
+    /// A person seen walking forwards with their back to the camera keeps
+    /// it. 0 disables it.
+    pub front_every: usize,
     /// Try a T-pose in the first frame with a person (the paper's initial
     /// step, which also measures the link lengths); a T-pose fit costing
     /// more than [`TrackerParams::recover_cost`] is compared with a
@@ -176,6 +184,7 @@ impl Default for TrackerParams {
             min_nodes: 20,
             walk_flip_distance: 0.6,
             walk_window: 30,
+            front_every: 10,
             tpose_init: true,
             seed: 0x5eed,
         }

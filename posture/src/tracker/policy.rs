@@ -105,17 +105,30 @@ pub(super) fn check_cost(
     }
 }
 
+/// How far and where the root positions `walk` (oldest first) moved across
+/// the floor (`up` its normal), when at least `limit` metres.
+fn walked(walk: &VecDeque<Vec3>, up: Vec3, limit: f32) -> Option<Vec3> {
+    let (Some(&first), Some(&last)) = (walk.front(), walk.back()) else {
+        return None;
+    };
+    let d = last - first;
+    let d = d - up * d.dot(up);
+    (d.length() >= limit).then_some(d)
+}
+
 /// Whether the root positions `walk` (oldest first) moved at least `limit`
 /// metres across the floor (`up` the floor's normal), in a direction within
 /// about 45 degrees of the body's back (`forward` the body's front, across
 /// the floor, unit or zero).
 pub(super) fn walks_backwards(walk: &VecDeque<Vec3>, up: Vec3, forward: Vec3, limit: f32) -> bool {
-    let (Some(&first), Some(&last)) = (walk.front(), walk.back()) else {
-        return false;
-    };
-    let d = last - first;
-    let d = d - up * d.dot(up);
-    !(d.length() < limit || forward.dot(d) > -WALK_BACKWARDS_COS * d.length())
+    walked(walk, up, limit).is_some_and(|d| forward.dot(d) <= -WALK_BACKWARDS_COS * d.length())
+}
+
+/// Whether the root positions `walk` moved at least `limit` metres across
+/// the floor within about 45 degrees of the body's front (see
+/// [`walks_backwards`]).
+pub(super) fn walks_forwards(walk: &VecDeque<Vec3>, up: Vec3, forward: Vec3, limit: f32) -> bool {
+    walked(walk, up, limit).is_some_and(|d| forward.dot(d) >= WALK_BACKWARDS_COS * d.length())
 }
 
 #[cfg(test)]
@@ -222,5 +235,42 @@ mod tests {
             0.6
         ));
         assert!(!walks_backwards(&VecDeque::new(), up, forward, 0.6));
+    }
+
+    #[test]
+    fn walking_towards_the_front_over_the_limit_is_forwards() {
+        let up = Vec3::Y;
+        let forward = Vec3::X;
+        let walk = |to: Vec3| VecDeque::from(vec![Vec3::ZERO, to]);
+        assert!(walks_forwards(
+            &walk(Vec3::new(0.8, 0.0, 0.3)),
+            up,
+            forward,
+            0.6
+        ));
+        assert!(!walks_forwards(
+            &walk(Vec3::new(-0.8, 0.0, 0.0)),
+            up,
+            forward,
+            0.6
+        ));
+        assert!(!walks_forwards(
+            &walk(Vec3::new(0.0, 0.0, 0.8)),
+            up,
+            forward,
+            0.6
+        ));
+        assert!(!walks_forwards(
+            &walk(Vec3::new(0.5, 0.0, 0.0)),
+            up,
+            forward,
+            0.6
+        ));
+        assert!(!walks_forwards(
+            &walk(Vec3::new(f32::NAN, 0.0, 0.0)),
+            up,
+            forward,
+            0.6
+        ));
     }
 }

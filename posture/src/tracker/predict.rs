@@ -55,6 +55,7 @@ impl Searcher<'_> {
         m.typical_cost = check.typical;
         if !check.poor || m.since_recovery < params.recover_every {
             let fit = self.turn_if_walking_backwards(fit, centroid)?;
+            let fit = self.face_camera(fit)?;
             // After the recovery decision: an arm refit must not make a
             // wrong body look good enough to keep.
             if !params.arm_proposals || !fit.status.is_tracked() {
