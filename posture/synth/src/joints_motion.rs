@@ -29,6 +29,11 @@ pub const UTKINECT_ID_RATE: f64 = 30.0;
 /// club.
 const MAX_HAND_REACH: f64 = 0.20;
 
+/// A frame whose legs are shorter by this much (metres, the two thighs
+/// together) with the knees, ankles and feet of the two sides exchanged has
+/// them exchanged back (see [`uncross_legs`]).
+const UNCROSS_MARGIN: f64 = 0.05;
+
 /// The 20 Kinect v1 joints a frame, in the Kinect SDK's order
 /// (`NUI_SKELETON_POSITION_INDEX`).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -261,7 +266,7 @@ fn parse_utkinect(text: &str, path: &Path) -> Result<(Vec<Kinect20>, f64), Error
 /// sequence format's hand (the palm, [`PALM_ALONG_HAND`] of the way along the
 /// hand capsule) is the recorded one. `None` for coincident hips or trunk.
 fn landmarks(f: &Kinect20) -> Option<Landmarks> {
-    let p = &f.p;
+    let p = &uncross_legs(f).p;
     let pelvis = p[k::HIP_CENTER];
     let neck = p[k::SHOULDER_CENTER];
     let head = p[k::HEAD];
@@ -310,6 +315,27 @@ fn landmarks(f: &Kinect20) -> Option<Landmarks> {
     })
 }
 
+/// `f` with the knee, ankle and foot of the two sides exchanged when each
+/// knee is nearer the other side's hip by [`UNCROSS_MARGIN`] in all. A
+/// Kinect tracker now and then labels the lower legs of the wrong side
+/// (MSR Action3D's subject 2 in 59 % of its frames, UTKinect in 2-12 %):
+/// drawn as recorded, the thighs would cross through each other, a body no
+/// person has, and the truth would swap the knees.
+fn uncross_legs(f: &Kinect20) -> Kinect20 {
+    let p = &f.p;
+    let (l, r) = (k::HIP, k::HIP + 4);
+    let kept = (p[l] - p[l + 1]).length() + (p[r] - p[r + 1]).length();
+    let swapped = (p[l] - p[r + 1]).length() + (p[r] - p[l + 1]).length();
+    if kept <= swapped + UNCROSS_MARGIN {
+        return *f;
+    }
+    let mut out = *f;
+    for j in 1..4 {
+        out.p.swap(l + j, r + j);
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -342,6 +368,31 @@ mod tests {
         rows.iter()
             .map(|r| format!("{} {} {} 1\n", r[0], r[1], r[2]))
             .collect()
+    }
+
+    #[test]
+    fn crossed_lower_legs_are_exchanged_back_and_straight_ones_kept() {
+        let mut f = Kinect20 {
+            p: [DVec3::ZERO; 20],
+        };
+        let (l, r) = (k::HIP, k::HIP + 4);
+        f.p[l] = DVec3::new(0.1, 0.0, 3.0);
+        f.p[r] = DVec3::new(-0.1, 0.0, 3.0);
+        for (j, y) in [(1, -0.45), (2, -0.85), (3, -0.9)] {
+            f.p[l + j] = DVec3::new(0.1, y, 3.0);
+            f.p[r + j] = DVec3::new(-0.1, y, 3.0);
+        }
+        assert_eq!(uncross_legs(&f), f);
+        let mut crossed = f;
+        for j in 1..4 {
+            crossed.p.swap(l + j, r + j);
+        }
+        assert_eq!(uncross_legs(&crossed), f);
+        // Knees together under the pelvis (within the margin): as recorded.
+        let mut close = f;
+        close.p[l + 1].x = -0.01;
+        close.p[r + 1].x = 0.01;
+        assert_eq!(uncross_legs(&close), close);
     }
 
     #[test]

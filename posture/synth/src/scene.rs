@@ -34,7 +34,8 @@ pub struct RenderedFrame {
 /// frame from the first frame of motion; at most [`RenderConfig::max_frames`]
 /// in all. The body is scaled by [`BodyShape::height_scale`](crate::BodyShape)
 /// about its start position on the floor. The floor is the horizontal plane
-/// through the lowest point the body's surface reaches in the motion.
+/// that the body's surface reaches down to in all but a tenth of the
+/// motion's frames (see [`BELOW_FLOOR_SHARE`]).
 ///
 /// ```
 /// use posture::Joint;
@@ -140,6 +141,24 @@ fn lowest(l: &Landmarks, radius_scale: f64) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
+/// Share of a motion's frames whose lowest point may lie below the floor.
+/// A recorded skeleton (a Kinect tracker's output) now and then throws a
+/// foot far down for a few frames (UTKinect's s03_e01 by up to 0.6 m in 17
+/// of 772); a floor through that point would leave the person floating
+/// above it for the rest of the recording. A tenth also leaves a clean
+/// motion's floor within millimetres of its lowest contact, while a person
+/// who jumps is off the floor in fewer frames than the rest.
+pub const BELOW_FLOOR_SHARE: f64 = 0.1;
+
+/// The floor's height for a motion whose frames' lowest points are `lows`
+/// (not empty): the level that all but [`BELOW_FLOOR_SHARE`] of them reach
+/// down to.
+fn floor_level(mut lows: Vec<f64>) -> f64 {
+    lows.sort_by(f64::total_cmp);
+    let k = ((lows.len() as f64) * BELOW_FLOOR_SHARE) as usize;
+    lows[k.min(lows.len() - 1)]
+}
+
 impl SyntheticScene {
     /// Places the motion `bvh` in front of the camera of `cfg`.
     pub fn new(bvh: &Bvh, cfg: &RenderConfig) -> Result<Self, Error> {
@@ -188,14 +207,17 @@ impl SyntheticScene {
         let mut source = Vec::with_capacity(motion_count + prefix);
         let girth = f64::from(cfg.body.girth_scale);
         let start = bvh.landmarks(first)?;
-        let mut floor_y = lowest(&start, girth);
+        let mut lows = vec![lowest(&start, girth)];
         for j in 0..motion_count {
             let i = first + j * cfg.frame_step;
             let l = if j == 0 { start } else { bvh.landmarks(i)? };
-            floor_y = floor_y.min(lowest(&l, girth));
+            if j > 0 {
+                lows.push(lowest(&l, girth));
+            }
             frames.push(l);
             source.push(Some(i));
         }
+        let floor_y = floor_level(lows);
         let (forward, _, _) = tpose::facing(&start).ok_or_else(|| Error::BvhBones {
             path: bvh.path().to_path_buf(),
             reason: format!("the hips of frame {first} are one above the other; cannot tell which way the body faces"),
@@ -386,5 +408,24 @@ impl SyntheticScene {
         self.k
             .project(p)
             .is_some_and(|(u, v)| u >= 0.0 && v >= 0.0 && u < w && v < h)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_few_frames_thrown_below_do_not_lower_the_floor() {
+        // 95 frames standing at 0.0 (a millimetre of sway), 5 thrown down.
+        let mut lows: Vec<f64> = (0..95).map(|i| f64::from(i % 3) * 1e-3).collect();
+        lows.extend([-0.6, -0.5, -0.4, -0.7, -0.3]);
+        assert!(floor_level(lows).abs() < 1e-9);
+        // Jumping in a third of the frames does not raise it.
+        let lows: Vec<f64> = (0..90)
+            .map(|i| if i % 3 == 0 { 0.4 } else { 0.0 })
+            .collect();
+        assert_eq!(floor_level(lows), 0.0);
+        assert_eq!(floor_level(vec![0.25]), 0.25);
     }
 }
