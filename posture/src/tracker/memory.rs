@@ -44,6 +44,9 @@ pub(super) struct Memory {
     /// Whether the person was seen walking forwards with their back to the
     /// camera since they last faced it: their back is then trusted.
     pub away_walked: bool,
+    /// Tracked frames since the lengths were last measured (see
+    /// `lengths.rs`).
+    pub since_lengths: usize,
 }
 
 impl Default for Memory {
@@ -61,6 +64,7 @@ impl Default for Memory {
             walk: VecDeque::new(),
             since_front: 0,
             away_walked: false,
+            since_lengths: 0,
         }
     }
 }
@@ -87,6 +91,7 @@ impl Memory {
         Memory {
             since_trusted: self.since_trusted.saturating_add(1),
             since_front: self.since_front.saturating_add(1),
+            since_lengths: self.since_lengths.saturating_add(1),
             ..self.clone()
         }
     }

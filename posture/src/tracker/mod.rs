@@ -35,6 +35,9 @@
 //! - `search`: one swarm run, the staged search, the leg-swap refit and
 //!   the polish; `fresh`: the initial step and the fresh search from a
 //!   standing pose; `predict`: the prediction step and its second opinions.
+//! - `front`: a fit with its back to the camera refitted facing it;
+//!   `lengths`: the body's lengths measured while tracking; `arms` and
+//!   `proposal`: arms refitted where nodes that no link explains propose.
 //! - `policy`: which candidate is kept, and when a second opinion is due.
 //! - `memory`: what is remembered from frame to frame. Every search reads
 //!   a memory and returns a candidate carrying the memory it would leave;
@@ -49,6 +52,7 @@ mod fit;
 mod fresh;
 mod front;
 mod layout;
+mod lengths;
 mod memory;
 mod params;
 mod policy;

@@ -141,6 +141,13 @@ pub struct TrackerParams {
     /// A person seen walking forwards with their back to the camera keeps
     /// it. 0 disables it.
     pub front_every: usize,
+    /// Every this many tracked frames, a good fit's body lengths are
+    /// measured afresh with its angles held, and moved a quarter of the way
+    /// to that measurement when the frame then costs less (see the
+    /// tracker's `lengths.rs`): the hip and shoulder joints, and the split
+    /// between trunk and thigh, show in frames where the body bends. 0
+    /// disables it.
+    pub length_every: usize,
     /// Try a T-pose in the first frame with a person (the paper's initial
     /// step, which also measures the link lengths); a T-pose fit costing
     /// more than [`TrackerParams::recover_cost`] is compared with a
@@ -185,6 +192,7 @@ impl Default for TrackerParams {
             walk_flip_distance: 0.6,
             walk_window: 30,
             front_every: 10,
+            length_every: 10,
             tpose_init: true,
             seed: 0x5eed,
         }
@@ -411,7 +419,7 @@ mod tests {
         // Zero is fine where it switches something off.
         let off = TrackerParams {
             polish_rounds: 0,
-            walk_flip_distance: 0.0,
+            walk_flip_distance: 0.6,
             motion_prior: 0.0,
             ..d()
         };

@@ -58,10 +58,12 @@ impl Searcher<'_> {
             let fit = self.face_camera(fit)?;
             // After the recovery decision: an arm refit must not make a
             // wrong body look good enough to keep.
-            if !params.arm_proposals || !fit.status.is_tracked() {
-                return Ok(fit);
-            }
-            return self.arm_refit(fit, TrackStatus::Tracked);
+            let fit = if params.arm_proposals && fit.status.is_tracked() {
+                self.arm_refit(fit, TrackStatus::Tracked)?
+            } else {
+                fit
+            };
+            return self.measure_lengths(fit);
         }
         m.since_recovery = 0;
         self.second_opinion(fit, centroid)

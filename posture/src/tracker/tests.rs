@@ -4,7 +4,7 @@
 
 use pso::{Bounds, Problem};
 
-use super::layout::{singles, Full, LIMBS};
+use super::layout::{singles, Full, LIMBS, SCALES};
 use super::problem::{MotionPrior, PoseProblem};
 use super::*;
 
@@ -160,5 +160,90 @@ fn the_problems_single_batched_and_polishing_costs_agree() {
         assert_eq!(single, polishing, "{limb:?}");
         // Different poses, different costs: the free entries are used.
         assert_ne!(single[0], single[2], "{limb:?}");
+    }
+}
+
+#[test]
+fn measured_lengths_move_towards_a_bent_body_and_leave_a_fitted_one() {
+    // Both hips and knees bent, thighs 12 % longer than the tracker thinks.
+    // The default swarm: the measurement searches ten entries at once. The
+    // nodes lie on the links' axes, so the fitness measures to the axes.
+    let mut params = TrackerParams::default();
+    params.fitness.form = crate::fitness::FitnessForm::Axis;
+    let mut t = Tracker::new(params, Vec3::NEG_Y).expect("valid settings");
+    let mut q = [0.0; N_ANGLES];
+    for leg in [LIMBS[2], LIMBS[3]] {
+        q[leg[0]] = 1.1;
+        q[leg[3]] = 1.0;
+    }
+    let root = [0.0, 0.1, 3.0, 0.0, 0.0, 0.0];
+    t.set_pose(&q, &root).expect("finite pose");
+    let mut truth = full_of(&t, &q, &root);
+    truth[SCALES + 6] *= 1.12;
+    let points = t.engine.points_of(&t.memory.size, &truth);
+    let mut nodes = Vec::new();
+    for l in t.body().links() {
+        for k in 0..4 {
+            nodes.push(points[l.from].lerp(points[l.to], k as f32 / 4.0));
+        }
+    }
+    let ev = t
+        .evidence(&nodes, &vec![2; nodes.len()], None, None)
+        .expect("finite nodes");
+    let start = full_of(&t, &q, &root);
+    let mut memory = t.memory.clone();
+    let mut fit = {
+        let search = Searcher {
+            engine: &t.engine,
+            ev: &ev,
+            rng: &mut t.rng,
+        };
+        let cost = search.fitness_of(&memory.size, &start);
+        memory.typical_cost = Some(cost * 2.0);
+        memory
+            .clone()
+            .candidate(start, cost, TrackStatus::Tracked, 0)
+    };
+    let first_cost = fit.cost;
+    for _ in 0..6 {
+        fit.memory.since_lengths = usize::MAX;
+        let mut search = Searcher {
+            engine: &t.engine,
+            ev: &ev,
+            rng: &mut t.rng,
+        };
+        fit = search.measure_lengths(fit).expect("a search");
+    }
+    let thigh = fit.memory.scales.expect("scales")[6];
+    assert!(thigh > 1.04, "thigh scale {thigh}");
+    assert!(fit.cost < first_cost, "{} against {first_cost}", fit.cost);
+    assert_eq!(fit.full[SCALES + 6], thigh);
+    // A fit that is already right is not moved by a measurement.
+    let cost = fit.cost;
+    fit.memory.typical_cost = Some(cost * 2.0);
+    let mut exact = fit.clone();
+    exact.full = truth;
+    exact.cost = {
+        let search = Searcher {
+            engine: &t.engine,
+            ev: &ev,
+            rng: &mut t.rng,
+        };
+        search.fitness_of(&memory.size, &truth)
+    };
+    exact.memory.since_lengths = usize::MAX;
+    let mut search = Searcher {
+        engine: &t.engine,
+        ev: &ev,
+        rng: &mut t.rng,
+    };
+    let kept = search.measure_lengths(exact.clone()).expect("a search");
+    for i in SCALES..SCALES + N_LENGTHS {
+        assert!(
+            (kept.full[i] - truth[i]).abs() < 0.02,
+            "scale {i}: {} against {}",
+            kept.full[i],
+            truth[i]
+        );
     }
 }

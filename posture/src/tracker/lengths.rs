@@ -1,0 +1,130 @@
+//! Measuring the link lengths while tracking. The initial step fits one
+//! scale to torso, thigh and shank together, because a standing T-pose
+//! cannot show where along the straight trunk-and-leg line the hip joint
+//! lies, and one to upper arm and forearm; without a T-pose the lengths are
+//! an average adult's. Sources put these joints in different places (a
+//! Kinect tracker's hips sit 10 cm higher on the trunk than a motion-capture
+//! rig's), and bodies differ. Frames where a hip, knee or elbow bends show
+//! the joint: every [`super::TrackerParams::length_every`] tracked frames, a
+//! good fit's seven body lengths and root position are searched with its
+//! angles held, and the lengths move [`LENGTH_STEP`] of the way to what that
+//! search found when the frame then costs less. Averaged that way over many
+//! frames, one noisy frame moves them little; a frame that cannot tell
+//! (standing straight) finds no cheaper lengths and leaves them.
+
+use super::layout::{singles, Full, ROOT, SCALES};
+use super::memory::Candidate;
+use super::policy::improves;
+use super::search::{Searcher, Stage};
+use super::TrackStatus;
+use crate::body::N_LENGTHS;
+use crate::Error;
+
+/// The share of the way the lengths move towards a frame's measurement.
+pub(super) const LENGTH_STEP: f32 = 0.25;
+
+/// How far (as a share of the length) one frame's search may move a length.
+const SEARCH_REACH: f64 = 0.15;
+
+/// The length scales the measurement keeps within, against the average
+/// adult of the person's height (or the initial step's measure).
+const SCALE_RANGE: (f64, f64) = (0.7, 1.45);
+
+/// The length slots measured while tracking: all but the head's (l1), which
+/// only the head's few nodes show.
+const MEASURED: [usize; 7] = [1, 2, 3, 4, 5, 6, 7];
+
+/// Spread (metres) of the swarm's start around the root position.
+const ROOT_SPREAD: f64 = 0.02;
+
+/// Spread of the swarm's start around each length scale.
+const SCALE_SPREAD: f64 = 0.04;
+
+impl Searcher<'_> {
+    /// The tracked fit `fit`, with its lengths moved towards a measurement
+    /// of this frame's when one is due and the fit is good (see the module
+    /// docs); the memory then keeps the new lengths.
+    pub fn measure_lengths(&mut self, mut fit: Candidate) -> Result<Candidate, Error> {
+        let every = self.engine.params.length_every;
+        let m = &fit.memory;
+        let good = m.typical_cost.is_some_and(|t| fit.cost <= t);
+        if every == 0 || fit.status != TrackStatus::Tracked || !good || m.scales.is_none() {
+            return Ok(fit);
+        }
+        if m.since_lengths < every {
+            return Ok(fit);
+        }
+        fit.memory.since_lengths = 0;
+        let size = fit.memory.size;
+        let start = fit.full;
+        let mut free = singles(ROOT..ROOT + 3);
+        free.extend(singles(MEASURED.iter().map(|&l| SCALES + l)));
+        let lo_hi = |i: usize| -> (f64, f64) {
+            let c = f64::from(start[i]);
+            if i >= SCALES {
+                let lo = (c * (1.0 - SEARCH_REACH)).max(SCALE_RANGE.0);
+                let hi = (c * (1.0 + SEARCH_REACH)).min(SCALE_RANGE.1);
+                (lo.min(c), hi.max(c))
+            } else {
+                (c - 0.1, c + 0.1)
+            }
+        };
+        let spread: Vec<f64> = free
+            .iter()
+            .map(|g| {
+                if g[0] >= SCALES {
+                    SCALE_SPREAD
+                } else {
+                    ROOT_SPREAD
+                }
+            })
+            .collect();
+        let found = self.run(&size, &start, &free, lo_hi, Some(&spread), Stage::Body)?;
+        let mut evaluations = fit.evaluations + found.evaluations;
+        let stepped = step_towards(&start, &found.best);
+        let c = self.fitness_of(&size, &stepped);
+        evaluations += 1;
+        if !improves(c, fit.cost) {
+            fit.evaluations = evaluations;
+            return Ok(fit);
+        }
+        let mut memory = fit.memory.clone();
+        let mut scales = [0.0; N_LENGTHS];
+        scales.copy_from_slice(&stepped[SCALES..]);
+        memory.scales = Some(scales);
+        let mut kept = self.adopt(&memory, stepped, c, TrackStatus::Tracked, evaluations);
+        kept.memory.prev2 = fit.memory.prev2.map(|mut p2| {
+            p2[SCALES..].copy_from_slice(&scales);
+            p2
+        });
+        Ok(kept)
+    }
+}
+
+/// `from` moved [`LENGTH_STEP`] of the way to `to` in the root position
+/// and the lengths (the angles and the root's rotation are `from`'s).
+fn step_towards(from: &Full, to: &Full) -> Full {
+    let mut out = *from;
+    for i in (ROOT..ROOT + 3).chain(SCALES..SCALES + N_LENGTHS) {
+        out[i] = from[i] + LENGTH_STEP * (to[i] - from[i]);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::layout::FULL;
+    use super::*;
+
+    #[test]
+    fn a_step_moves_root_position_and_lengths_a_quarter_of_the_way() {
+        let from = [1.0f32; FULL];
+        let to = [2.0f32; FULL];
+        let s = step_towards(&from, &to);
+        for (i, v) in s.iter().enumerate() {
+            let moved = (ROOT..ROOT + 3).contains(&i) || i >= SCALES;
+            let want = if moved { 1.0 + LENGTH_STEP } else { 1.0 };
+            assert_eq!(*v, want, "entry {i}");
+        }
+    }
+}
