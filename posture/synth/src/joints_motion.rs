@@ -7,13 +7,15 @@
 //! The Kinect v1 SDK writes skeletons in its camera space: metres, y up,
 //! z away from the sensor, right handed (x towards the sensor's left). That
 //! is a proper rotation of the renderer's world frame (Y up), so the joints
-//! are used as they are; the camera is then placed by the render options
-//! relative to where the person stands and faces, as for a BVH.
+//! are used as they are, levelled when the sensor was tilted (see
+//! `level.rs`); the camera is then placed by the render options relative to
+//! where the person stands and faces, as for a BVH.
 
 use std::path::{Path, PathBuf};
 
 use glam::DVec3;
 
+use super::level;
 use super::mapping::{lm, Landmarks, PALM_ALONG_HAND};
 use crate::Error;
 
@@ -137,10 +139,11 @@ impl JointMotion {
 
     /// Parses joints text of `format`; `path` names it in errors.
     pub fn parse(text: &str, format: JointsFormat, path: &Path) -> Result<Self, Error> {
-        let (raw, frame_time) = match format {
+        let (mut raw, frame_time) = match format {
             JointsFormat::MsrAction3d => (parse_msr(text, path)?, 1.0 / MSR_ACTION3D_FPS),
             JointsFormat::UtKinect => parse_utkinect(text, path)?,
         };
+        level_floor(&mut raw);
         let total = raw.len();
         let mut frames = Vec::with_capacity(total);
         for (i, f) in raw.iter().enumerate() {
@@ -313,6 +316,34 @@ fn landmarks(f: &Kinect20) -> Option<Landmarks> {
             .try_normalize()
             .unwrap_or(forward),
     })
+}
+
+/// The frames `raw` turned so that the floor under their ankles is level
+/// (see `level.rs`); as they are when it is, or when they cannot show it.
+fn level_floor(raw: &mut [Kinect20]) {
+    let recorded = |f: &&Kinect20| f.p.iter().any(|p| *p != DVec3::ZERO);
+    let feet: Vec<DVec3> = raw
+        .iter()
+        .filter(recorded)
+        .map(|f| {
+            let (l, r) = (f.p[k::HIP + 2], f.p[k::HIP + 6]);
+            if l.y <= r.y {
+                l
+            } else {
+                r
+            }
+        })
+        .collect();
+    let Some(pitch) = level::floor_pitch(&feet) else {
+        return;
+    };
+    for f in raw.iter_mut() {
+        if recorded(&&*f) {
+            for p in &mut f.p {
+                *p = level::unpitch(*p, pitch);
+            }
+        }
+    }
 }
 
 /// `f` with the knee, ankle and foot of the two sides exchanged when each

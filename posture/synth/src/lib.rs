@@ -32,6 +32,7 @@ mod bvh_parse;
 mod config;
 mod error;
 mod joints_motion;
+mod level;
 mod mapping;
 mod noise;
 mod placement;
