@@ -12,6 +12,12 @@
 use dh_skeleton::{BatchLengths, BatchPositions, BatchRoots, HumanModel, Joint, PoseBatch};
 use glam::{Affine3A, Mat3, Vec3, Vec3A};
 
+use crate::anthropometry::{
+    CHEST_RIB_INSET, FLANK_RADIUS, FOOT_PER_SHANK, FOOT_RADIUS, FOREARM_RADIUS, HAND_PER_FOREARM,
+    HAND_RADIUS, HEAD_RADIUS, PALM_ALONG_HAND, PELVIS_RADIUS, SHANK_RADIUS, SHOULDER_GIRDLE_RADIUS,
+    SPINE_RADIUS, THIGH_RADIUS, TOE_DROP_PER_SHANK, UPPER_ARM_RADIUS, WAIST_RIB_INSET,
+};
+
 mod partial;
 
 pub use partial::PartialPose;
@@ -54,23 +60,22 @@ pub enum LinkKind {
 
 impl LinkKind {
     /// Half-thickness of this body part as a fraction of body height: the
-    /// distance from the bone's axis to the skin a depth camera sees. Values
-    /// from adult anthropometry (segment circumferences / 2 pi, trunk depth
-    /// / 2; e.g. NASA-STD-3000 and Winter's tables), rounded.
+    /// distance from the bone's axis to the skin a depth camera sees (the
+    /// radii of [`crate::anthropometry`], with their source).
     #[must_use]
     pub fn radius_ratio(self) -> f32 {
         match self {
-            LinkKind::Head => 0.052, // ~0.09 m at 1.7 m
-            LinkKind::ShoulderGirdle => 0.035,
-            LinkKind::Spine => 0.060, // trunk half-depth ~0.10 m
-            LinkKind::Flank => 0.045,
-            LinkKind::Pelvis => 0.045,
-            LinkKind::UpperArm => 0.026, // ~0.045 m
-            LinkKind::Forearm => 0.021,  // ~0.035 m
-            LinkKind::Thigh => 0.040,    // ~0.07 m
-            LinkKind::Shank => 0.029,    // ~0.05 m
-            LinkKind::Hand => 0.016,     // ~0.027 m
-            LinkKind::Foot => 0.022,     // ~0.037 m
+            LinkKind::Head => HEAD_RADIUS,
+            LinkKind::ShoulderGirdle => SHOULDER_GIRDLE_RADIUS,
+            LinkKind::Spine => SPINE_RADIUS,
+            LinkKind::Flank => FLANK_RADIUS,
+            LinkKind::Pelvis => PELVIS_RADIUS,
+            LinkKind::UpperArm => UPPER_ARM_RADIUS,
+            LinkKind::Forearm => FOREARM_RADIUS,
+            LinkKind::Thigh => THIGH_RADIUS,
+            LinkKind::Shank => SHANK_RADIUS,
+            LinkKind::Hand => HAND_RADIUS,
+            LinkKind::Foot => FOOT_RADIUS,
         }
     }
 }
@@ -129,34 +134,6 @@ pub struct BodyModel {
 
 /// Index of the first rib point in [`BodyModel::points`] output.
 pub const FIRST_RIB_POINT: usize = 16;
-
-/// Hand length (wrist to fingertips) as a share of the forearm: Winter's
-/// 0.108 H over 0.146 H.
-pub const HAND_PER_FOREARM: f32 = 0.74;
-/// Where the sequence format's hand joint (the centre of the palm) lies on
-/// the fitted hand: this share of the way from the wrist (the DH chain's end
-/// joint, which the fit places) to the fingertips. The palm's centre is
-/// about 45 % of the hand's length from the wrist (the sequence format's
-/// definition; Winter's hand length 0.108 H), 8.5 cm on a 1.75 m adult.
-pub const PALM_ALONG_HAND: f32 = 0.45;
-
-/// Share of the DH table's lateral offset of the chest rib points (0.75 l2
-/// from the spine) kept in the fitted body. With the flank radius (0.045 H)
-/// the table's points would put the flank surface at about 0.12 H from the
-/// spine, where a real chest is about 0.17 H broad (half-breadth 0.085 H;
-/// NASA-STD-3000 anthropometry): at half the offset the flank surface lies at
-/// 0.084 H. A trunk drawn too broad makes the silhouette terms prefer a trunk
-/// turned side-on, whose projection is narrower.
-pub const CHEST_RIB_INSET: f32 = 0.5;
-
-/// Share of the waist rib points' offset (l6, the hip joint half-distance)
-/// kept: the flank surface then lies at about 0.08 H, the waist's
-/// half-breadth.
-pub const WAIST_RIB_INSET: f32 = 0.65;
-
-/// Ankle-to-toe reach, forward, as a share of the shank: about 0.11 H over
-/// 0.246 H (Winter's foot length 0.152 H less the heel behind the ankle).
-pub const FOOT_PER_SHANK: f32 = 0.45;
 
 /// The links between the model's joints (from, to, body part), in the
 /// order the fitness sums them; the flanks and the extremities follow (see
@@ -594,7 +571,7 @@ fn extremity(k: usize, forward: Vec3, points: &[Vec3]) -> Vec3 {
         let shank = a - b;
         let s = shank.normalize_or(Vec3::NEG_Z);
         let f = (forward - s * forward.dot(s)).normalize_or(forward);
-        a + f * (shank.length() * FOOT_PER_SHANK) + s * (shank.length() * 0.12)
+        a + f * (shank.length() * FOOT_PER_SHANK) + s * (shank.length() * TOE_DROP_PER_SHANK)
     }
 }
 

@@ -5,6 +5,7 @@
 //! model (crate [`dh_skeleton`]) is fitted to the graph by particle swarm
 //! optimisation (crate [`pso`]).
 
+pub mod anthropometry;
 pub mod body;
 mod camera;
 pub mod condition;

@@ -4,12 +4,8 @@
 use dh_skeleton::Joint;
 use glam::Vec3;
 
+use crate::anthropometry::{LEG_FRACTION, TORSO_FRACTION};
 use crate::{Error, Label, Plane, Skeleton};
-
-/// Stature over the leg length (thigh + shank = 0.491 H; Drillis & Contini).
-const LEG_FRACTION: f32 = 0.245 + 0.246;
-/// Stature over the torso length (hip to shoulder = 0.818 H - 0.530 H).
-const TORSO_FRACTION: f32 = 0.818 - 0.530;
 
 /// Thresholds of the posture rules; heights are fractions of the stature
 /// `H`, angles are degrees.

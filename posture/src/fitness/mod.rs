@@ -38,10 +38,11 @@
 //! The *stance term* (beyond the paper): when the evidence says the person
 //! stands on the floor ([`Evidence::with_ground`]: the foreground reaches
 //! down to the floor cut), the lower of the two ankles must be at ankle
-//! height above the floor ([`ANKLE_HEIGHT`]). The foreground's floor cut
-//! removes the soles and the data term is nearly blind to how far a leg
-//! reaches down, so without it the supporting foot floats (measured in
-//! `benches/BENCHMARKS.md`). Only the feet can satisfy it, so a hand put
+//! height above the floor
+//! ([`ANKLE_HEIGHT`](crate::anthropometry::ANKLE_HEIGHT)). The foreground's
+//! floor cut removes the soles and the data term is nearly blind to how far
+//! a leg reaches down, so without it the supporting foot floats (measured
+//! in `benches/BENCHMARKS.md`). Only the feet can satisfy it, so a hand put
 //! on the floor (as in a bend) does not.
 //!
 //! Node weights (eqs. 24–25, ERRATA 15): uniform, the literal degree, or its
@@ -131,4 +132,3 @@ pub use reference::{
 };
 pub use silhouette::Silhouette;
 pub use support::{link_support, LinkSupport};
-pub use terms::stance::ANKLE_HEIGHT;

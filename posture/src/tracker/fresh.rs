@@ -10,6 +10,7 @@ use super::policy::standing_beats_tpose;
 use super::search::{Found, Reach, Searcher, Stage};
 use super::size::BodySize;
 use super::{tpose_angles, TrackStatus};
+use crate::anthropometry::SPINE_RADIUS;
 use crate::body::{N_ANGLES, N_LENGTHS};
 use crate::fitness::Evidence;
 use crate::Error;
@@ -45,7 +46,7 @@ const FACING_WIDTH: f32 = 0.2;
 /// Root position guess: the node centroid pushed back by the trunk's
 /// half-depth (the nodes lie on the visible front surface).
 pub(super) fn root_guess(size: &BodySize, centroid: Vec3) -> Vec3 {
-    let back = centroid.normalize_or(Vec3::Z) * (0.06 * size.height);
+    let back = centroid.normalize_or(Vec3::Z) * (SPINE_RADIUS * size.height);
     // The centroid of a standing body's visible surface is near the
     // hips' height plus a little; the search covers the rest.
     centroid + back

@@ -73,7 +73,6 @@ use size::BodySize;
 pub use fit::{Fit, TrackStatus};
 pub use layout::tpose_angles;
 pub use params::{CheckedTrackerParams, TrackerParams, TrackerParamsError, MAX_POLISH_ROUNDS};
-pub use size::{HIP_HALF_WIDTH, SHOULDER_HALF_WIDTH, TORSO_LENGTH};
 
 /// The frame-to-frame skeleton tracker.
 #[derive(Debug, Clone)]

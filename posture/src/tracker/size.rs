@@ -5,32 +5,10 @@ use dh_skeleton::HumanModel;
 
 use crate::body::N_LENGTHS;
 
-/// Shoulder joint half-distance as a share of body height. Winter's 0.259 H
-/// shoulder width (the `dh-skeleton` default for `l2`) is a breadth across
-/// the deltoids; the glenohumeral joint centres lie about 4 cm inside each
-/// side, about 0.21 H apart.
-pub const SHOULDER_HALF_WIDTH: f32 = 0.105;
-
-/// Hip joint half-distance as a share of body height. Winter's 0.191 H hip
-/// width (the `dh-skeleton` default for `l6`) is the breadth across the
-/// greater trochanters; the hip joint centres sit about 6-7 cm inside them,
-/// about 0.11 H apart.
-pub const HIP_HALF_WIDTH: f32 = 0.055;
-
-/// Hip-joint-centre to shoulder-joint-centre distance (`l5`, the torso) as
-/// a share of body height. Winter's 0.288 H (the `dh-skeleton` default) runs
-/// from the greater trochanter (0.530 H) to the acromion (0.818 H); the
-/// glenohumeral joint centres lie about 4-5 cm below the acromion, so the
-/// joint centres are about 0.26 H apart. The initial step cannot tell the
-/// torso from the legs (they share one scale), so this split is what places
-/// the hips: measured in `benches/BENCHMARKS.md`.
-pub const TORSO_LENGTH: f32 = 0.26;
-
-/// The heights (metres) the tracker accepts; a hint outside is clamped.
-const HEIGHTS: (f32, f32) = (1.0, 2.2);
-
-/// The height assumed before a frame gives one (metres).
-pub(super) const DEFAULT_HEIGHT: f32 = 1.7;
+pub(super) use crate::anthropometry::DEFAULT_HEIGHT;
+use crate::anthropometry::{
+    HEIGHT_RANGE as HEIGHTS, HIP_HALF_WIDTH, SHOULDER_HALF_WIDTH, TORSO_LENGTH,
+};
 
 /// A body height and the base link lengths for it: the length scales of
 /// the parameter vector multiply these.

@@ -8,10 +8,7 @@ use super::super::model::{Bound, Candidate, Stage, Term};
 use super::super::{Evidence, FitnessParams};
 use crate::Joint;
 
-/// Ankle (lateral malleolus) height above the floor as a share of body
-/// height, for a foot standing flat: 0.039 H (Winter, *Biomechanics and
-/// Motor Control of Human Movement*, 4th ed., 2009, fig. 4.1).
-pub const ANKLE_HEIGHT: f32 = 0.039;
+pub(crate) use crate::anthropometry::ANKLE_HEIGHT;
 
 /// Distance (metres) by which the lower ankle may miss [`ANKLE_HEIGHT`]
 /// before the stance term counts: feet stand on their heels, toes or flat.

@@ -1,0 +1,150 @@
+//! The body proportions `posture` assumes, in one place, each with where it
+//! comes from.
+//!
+//! Every constant is a share of the body height `H` unless it says
+//! otherwise. Most come from the segment proportions of Drillis & Contini
+//! (1966) as tabulated in Winter, *Biomechanics and Motor Control of Human
+//! Movement* (4th ed., 2009, fig. 4.1), or from adult anthropometric
+//! tables (NASA-STD-3000); where a value was chosen for this project or
+//! measured on its clips, the constant says so.
+//!
+//! Not here, because they are not `posture`'s: the DH model's link lengths
+//! for an average adult, which `dh-skeleton` keeps with its model table
+//! ([`dh_skeleton::HumanModel::average_adult_lengths`], Winter's
+//! proportions), and the capsule body of the synthetic camera, which
+//! `posture-synth` keeps with its renderer.
+
+// --- The fitted body's thickness (`body::LinkKind::radius_ratio`) -------
+//
+// Half-thickness of each body part: the distance from the bone's axis to
+// the skin a depth camera sees. From adult anthropometry (segment
+// circumferences / 2 pi, trunk depth / 2; e.g. NASA-STD-3000 and Winter's
+// tables), rounded.
+
+/// Head: about 0.09 m at 1.7 m (adult anthropometry, rounded; see above).
+pub const HEAD_RADIUS: f32 = 0.052;
+/// Shoulder girdle, centre to one shoulder (adult anthropometry, rounded).
+pub const SHOULDER_GIRDLE_RADIUS: f32 = 0.035;
+/// Spine: the trunk's half-depth, about 0.10 m at 1.7 m (trunk depth / 2,
+/// adult anthropometry, rounded).
+pub const SPINE_RADIUS: f32 = 0.060;
+/// A side of the trunk (adult anthropometry, rounded).
+pub const FLANK_RADIUS: f32 = 0.045;
+/// Pelvis, centre to one hip (adult anthropometry, rounded).
+pub const PELVIS_RADIUS: f32 = 0.045;
+/// Upper arm: about 0.045 m (circumference / 2 pi, adult anthropometry,
+/// rounded).
+pub const UPPER_ARM_RADIUS: f32 = 0.026;
+/// Forearm: about 0.035 m (circumference / 2 pi, adult anthropometry,
+/// rounded).
+pub const FOREARM_RADIUS: f32 = 0.021;
+/// Thigh: about 0.07 m (circumference / 2 pi, adult anthropometry,
+/// rounded).
+pub const THIGH_RADIUS: f32 = 0.040;
+/// Shank: about 0.05 m (circumference / 2 pi, adult anthropometry,
+/// rounded).
+pub const SHANK_RADIUS: f32 = 0.029;
+/// Hand: about 0.027 m (adult anthropometry, rounded).
+pub const HAND_RADIUS: f32 = 0.016;
+/// Foot: about 0.037 m (adult anthropometry, rounded).
+pub const FOOT_RADIUS: f32 = 0.022;
+
+// --- The fitted body's extremities and trunk (`body`) --------------------
+
+/// Hand length (wrist to fingertips) as a share of the forearm (not of
+/// `H`): Winter's hand 0.108 H over forearm 0.146 H.
+pub const HAND_PER_FOREARM: f32 = 0.74;
+
+/// Where the sequence format's hand joint (the centre of the palm) lies on
+/// the fitted hand: this share of the way from the wrist (the DH chain's end
+/// joint, which the fit places) to the fingertips. The palm's centre is
+/// about 45 % of the hand's length from the wrist (the sequence format's
+/// definition, `docs/sequence-format.md`; Winter's hand length 0.108 H),
+/// 8.5 cm on a 1.75 m adult.
+pub const PALM_ALONG_HAND: f32 = 0.45;
+
+/// Ankle-to-toe reach, forward, as a share of the shank (not of `H`): about
+/// 0.11 H over 0.246 H (Winter's foot length 0.152 H less the heel behind
+/// the ankle).
+pub const FOOT_PER_SHANK: f32 = 0.45;
+
+/// How far the toes lie below the ankle, along the shank, as a share of the
+/// shank. A project choice: its origin is not stated.
+pub const TOE_DROP_PER_SHANK: f32 = 0.12;
+
+/// Share of the DH table's lateral offset of the chest rib points (0.75 l2
+/// from the spine) kept in the fitted body. With the flank radius
+/// ([`FLANK_RADIUS`], 0.045 H) the table's points would put the flank
+/// surface at about 0.12 H from the spine, where a real chest is about
+/// 0.17 H broad (half-breadth 0.085 H; NASA-STD-3000 anthropometry): at half
+/// the offset the flank surface lies at 0.084 H. A trunk drawn too broad
+/// makes the silhouette terms prefer a trunk turned side-on, whose
+/// projection is narrower.
+pub const CHEST_RIB_INSET: f32 = 0.5;
+
+/// Share of the waist rib points' offset (l6, the hip joint half-distance)
+/// kept: the flank surface then lies at about 0.08 H, the waist's
+/// half-breadth. The share is a project choice (no source is stated for the
+/// waist breadth).
+pub const WAIST_RIB_INSET: f32 = 0.65;
+
+// --- The average adult the tracker starts from (`tracker`) ---------------
+
+/// Shoulder joint half-distance. Winter's 0.259 H shoulder width (the
+/// `dh-skeleton` default for `l2`) is a breadth across the deltoids; the
+/// glenohumeral joint centres lie about 4 cm inside each side, about 0.21 H
+/// apart.
+pub const SHOULDER_HALF_WIDTH: f32 = 0.105;
+
+/// Hip joint half-distance. Winter's 0.191 H hip width (the `dh-skeleton`
+/// default for `l6`) is the breadth across the greater trochanters; the hip
+/// joint centres sit about 6-7 cm inside them, about 0.11 H apart.
+pub const HIP_HALF_WIDTH: f32 = 0.055;
+
+/// Hip-joint-centre to shoulder-joint-centre distance (`l5`, the torso).
+/// Winter's 0.288 H (the `dh-skeleton` default) runs from the greater
+/// trochanter (0.530 H) to the acromion (0.818 H); the glenohumeral joint
+/// centres lie about 4-5 cm below the acromion, so the joint centres are
+/// about 0.26 H apart. The initial step cannot tell the torso from the legs
+/// (they share one scale), so this split is what places the hips: measured
+/// in `benches/BENCHMARKS.md`.
+pub const TORSO_LENGTH: f32 = 0.26;
+
+/// The height (metres) the tracker assumes before a frame gives one. A
+/// project choice (an adult of about average height).
+pub const DEFAULT_HEIGHT: f32 = 1.7;
+
+/// The body heights (metres) the tracker accepts; a height hint outside is
+/// clamped. A project choice.
+pub const HEIGHT_RANGE: (f32, f32) = (1.0, 2.2);
+
+// --- The fitness's stance term (`fitness`) -------------------------------
+
+/// Ankle (lateral malleolus) height above the floor, for a foot standing
+/// flat: 0.039 H (Winter, *Biomechanics and Motor Control of Human
+/// Movement*, 4th ed., 2009, fig. 4.1).
+pub const ANKLE_HEIGHT: f32 = 0.039;
+
+// --- Stature from a skeleton (`PostureRules`) ----------------------------
+
+/// Leg length, hip joint to ankle: thigh 0.245 H plus shank 0.246 H
+/// (Drillis & Contini, as tabulated in Winter, fig. 4.1).
+pub const LEG_FRACTION: f32 = 0.245 + 0.246;
+
+/// Torso length, hip joint to shoulder: 0.818 H (acromion) less 0.530 H
+/// (greater trochanter) (Drillis & Contini, as tabulated in Winter,
+/// fig. 4.1).
+pub const TORSO_FRACTION: f32 = 0.818 - 0.530;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_sums_are_the_tabulated_proportions() {
+        assert!((LEG_FRACTION - 0.491).abs() < 1e-6);
+        assert!((TORSO_FRACTION - 0.288).abs() < 1e-6);
+        // The joint-centre torso is shorter than the landmark torso.
+        assert!(TORSO_LENGTH < TORSO_FRACTION);
+    }
+}
