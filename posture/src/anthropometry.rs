@@ -145,6 +145,6 @@ mod tests {
         assert!((LEG_FRACTION - 0.491).abs() < 1e-6);
         assert!((TORSO_FRACTION - 0.288).abs() < 1e-6);
         // The joint-centre torso is shorter than the landmark torso.
-        assert!(TORSO_LENGTH < TORSO_FRACTION);
+        const { assert!(TORSO_LENGTH < TORSO_FRACTION) };
     }
 }

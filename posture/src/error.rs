@@ -71,7 +71,10 @@ pub enum Error {
         /// Where it was.
         what: String,
     },
-    /// A parameter outside its valid range.
+    /// An argument outside its valid range (a frame given twice, an image
+    /// of the wrong size, ...). A parameter struct that breaks an invariant
+    /// is its own variant ([`Error::ForegroundParams`],
+    /// [`Error::TrackerParams`], ...).
     #[error("invalid parameter {name}: {reason}")]
     InvalidParameter {
         /// The parameter's name.
@@ -150,6 +153,21 @@ pub enum Error {
     /// A fitness constant out of its range.
     #[error(transparent)]
     Fitness(#[from] crate::fitness::FitnessParamsError),
+    /// A foreground setting that breaks its invariant.
+    #[error(transparent)]
+    ForegroundParams(#[from] crate::foreground::ForegroundParamsError),
+    /// A floor-estimation setting that breaks its invariant.
+    #[error(transparent)]
+    FloorParams(#[from] crate::condition::FloorParamsError),
+    /// A posture-rule threshold that breaks its invariant.
+    #[error(transparent)]
+    PostureRules(#[from] crate::condition::PostureRulesError),
+    /// A fall-detector setting that breaks its invariant.
+    #[error(transparent)]
+    FallParams(#[from] crate::condition::FallParamsError),
+    /// A pipeline setting that breaks its invariant.
+    #[error(transparent)]
+    PipelineParams(#[from] crate::pipeline::PipelineParamsError),
 }
 
 impl Error {

@@ -24,19 +24,22 @@ pub mod tracker;
 
 pub use camera::{Intrinsics, MAX_IMAGE_SIDE};
 pub use condition::{
-    estimate_floor, estimate_floor_seeded, Classification, CloudSummary, FallConfirmation,
-    FallDetector, FallEvent, FallParams, FallSource, FloorEstimate, FloorParams, Observation,
-    PostureFeatures, PostureRules,
+    estimate_floor, estimate_floor_seeded, CheckedFallParams, CheckedFloorParams,
+    CheckedPostureRules, Classification, CloudSummary, FallConfirmation, FallDetector, FallEvent,
+    FallParams, FallParamsError, FallSource, FloorEstimate, FloorParams, FloorParamsError,
+    Observation, PostureFeatures, PostureRules, PostureRulesError,
 };
 pub use depth::DepthImage;
 pub use dh_skeleton::Joint;
 pub use error::Error;
 pub use foreground::{
-    median_filter, median_filter_reference, BackgroundModel, Foreground, ForegroundExtractor,
-    ForegroundParams, RunningBackground,
+    median_filter, median_filter_reference, BackgroundModel, CheckedForegroundParams, Foreground,
+    ForegroundExtractor, ForegroundParams, ForegroundParamsError, RunningBackground,
 };
 pub use label::{Label, ParseLabelError};
-pub use pipeline::{FrameOutput, Pipeline, PipelineParams, StageTimings};
+pub use pipeline::{
+    CheckedPipelineParams, FrameOutput, Pipeline, PipelineParams, PipelineParamsError, StageTimings,
+};
 pub use plane::Plane;
 pub use sequence::{
     convert_raw_frames, convert_raw_frames_with, convert_urfd_sequence, frame_file_name,

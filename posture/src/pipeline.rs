@@ -61,6 +61,58 @@ impl Default for PipelineParams {
     }
 }
 
+/// A [`PipelineParams`] setting of the pipeline's own that breaks its
+/// invariant (its stages' settings have their own errors).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum PipelineParamsError {
+    /// [`PipelineParams::signals_per_frame`] is zero.
+    #[error("pipeline setting signals_per_frame must be at least 1")]
+    ZeroSignalsPerFrame,
+}
+
+/// Pipeline settings whose invariants hold, its stages' too (made by
+/// [`PipelineParams::check`]); they read as the [`PipelineParams`] they were
+/// checked from.
+#[derive(Debug, Clone)]
+pub struct CheckedPipelineParams(PipelineParams);
+
+impl std::ops::Deref for CheckedPipelineParams {
+    type Target = PipelineParams;
+
+    fn deref(&self) -> &PipelineParams {
+        &self.0
+    }
+}
+
+impl PipelineParams {
+    /// Checks the pipeline's settings, then its stages' (foreground, GNG,
+    /// tracker, in that order), into the checked form.
+    ///
+    /// # Errors
+    /// [`Error::PipelineParams`], else the first stage's error:
+    /// [`Error::ForegroundParams`], [`Error::Gng`], the tracker's
+    /// [`Error::TrackerParams`] or [`Error::Fitness`].
+    pub fn check(self) -> Result<CheckedPipelineParams, Error> {
+        if self.signals_per_frame == 0 {
+            return Err(PipelineParamsError::ZeroSignalsPerFrame.into());
+        }
+        self.foreground.validate()?;
+        // gng checks its settings when a network is built
+        Gng3::new(self.gng.clone())?;
+        self.tracker.validate()?;
+        Ok(CheckedPipelineParams(self))
+    }
+
+    /// Checks the settings; see [`PipelineParams::check`].
+    ///
+    /// # Errors
+    /// As [`PipelineParams::check`].
+    pub fn validate(&self) -> Result<(), Error> {
+        self.clone().check().map(|_| ())
+    }
+}
+
 /// Pixels from the image edge within which the person counts as cut by the
 /// border (the median filter leaves the outermost pixels unreliable).
 const BORDER_MARGIN: u32 = 2;
@@ -112,7 +164,7 @@ pub struct FrameOutput {
 /// Depth frames in, skeletons out.
 #[derive(Debug, Clone)]
 pub struct Pipeline {
-    params: PipelineParams,
+    params: CheckedPipelineParams,
     intrinsics: Intrinsics,
     foreground: ForegroundExtractor,
     floor: Option<Plane>,
@@ -135,12 +187,7 @@ impl Pipeline {
         floor: Option<Plane>,
     ) -> Result<Self, Error> {
         intrinsics.validate()?;
-        if params.signals_per_frame == 0 {
-            return Err(Error::InvalidParameter {
-                name: "signals_per_frame",
-                reason: "must be at least 1".into(),
-            });
-        }
+        let params = params.check()?;
         let foreground = ForegroundExtractor::new(params.foreground, intrinsics, background)?;
         let gng = Gng3::new(params.gng.clone())?;
         let up = floor.map_or(Vec3::NEG_Y, |f| f.normal());

@@ -7,7 +7,8 @@ use glam::Vec3;
 use posture::{
     list_raw_frames, median_filter, median_filter_reference, read_depth_png, urfd_intrinsics,
     BackgroundModel, DepthImage, Error, Foreground, ForegroundExtractor, ForegroundParams,
-    Intrinsics, Plane, RunningBackground, Sequence, SequenceMeta, SequenceWriter,
+    ForegroundParamsError, Intrinsics, Plane, RunningBackground, Sequence, SequenceMeta,
+    SequenceWriter,
 };
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
@@ -561,10 +562,24 @@ fn invalid_parameters_and_sizes_are_typed_errors() {
             },
         ),
     ];
+    // the setting each error variant names
+    let setting = |e: ForegroundParamsError| match e {
+        ForegroundParamsError::Negative { name, .. }
+        | ForegroundParamsError::ZeroCount { name } => name,
+        ForegroundParamsError::MaxDepth { .. } => "max_depth",
+        ForegroundParamsError::MedianSize(_) => "median_size",
+        ForegroundParamsError::RevealFrames(_) => "reveal_frames",
+        ForegroundParamsError::UpdateRate(_) => "update_rate",
+        _ => "a variant this test does not know",
+    };
     for (name, p) in cases {
         match p.validate() {
-            Err(Error::InvalidParameter { name: got, .. }) => assert_eq!(got, name),
+            Err(Error::ForegroundParams(e)) => assert_eq!(setting(e), name),
             other => panic!("{name}: {other:?}"),
+        }
+        match p.check() {
+            Err(e) => assert_eq!(setting(e), name),
+            Ok(_) => panic!("{name}: passed the check"),
         }
         assert!(ForegroundExtractor::new(p, camera(), BackgroundModel::None).is_err());
     }

@@ -1,7 +1,9 @@
 //! Fall detection: a state machine over time on the height of the top of the
 //! body above the floor (see [`FallDetector`]).
 
-use super::fall_types::{FallConfirmation, FallEvent, FallParams, FallSource, FrameCounts};
+use super::fall_types::{
+    CheckedFallParams, FallConfirmation, FallEvent, FallParams, FallSource, FrameCounts,
+};
 use super::track::{Sample, Track};
 use super::CloudSummary;
 use crate::{Error, Label, Plane, Skeleton};
@@ -106,7 +108,7 @@ pub struct Observation {
 /// ```
 #[derive(Debug, Clone)]
 pub struct FallDetector {
-    params: FallParams,
+    params: CheckedFallParams,
     frames: FrameCounts,
     skeleton: Track,
     cloud: Track,
@@ -117,7 +119,7 @@ pub struct FallDetector {
 impl FallDetector {
     /// A detector with validated parameters.
     pub fn new(params: FallParams) -> Result<Self, Error> {
-        params.validate()?;
+        let params = params.check()?;
         let velocity_window = params.frames(params.velocity_window_s);
         let max_fall = params.frames(params.max_fall_duration_s);
         let frames = FrameCounts {
@@ -352,10 +354,49 @@ mod tests {
             },
         ] {
             assert!(
-                matches!(FallDetector::new(bad), Err(Error::InvalidParameter { .. })),
+                matches!(FallDetector::new(bad), Err(Error::FallParams(_))),
                 "{bad:?}"
             );
         }
+        use super::super::FallParamsError as E;
+        let with = |f: &dyn Fn(&mut FallParams)| {
+            let mut p = FallParams::default();
+            f(&mut p);
+            match p.check() {
+                Ok(_) => None,
+                Err(Error::FallParams(e)) => Some(e),
+                Err(other) => panic!("{other:?}"),
+            }
+        };
+        assert_eq!(
+            with(&|p| p.fps = 0.0),
+            Some(E::NotPositive {
+                name: "fps",
+                value: 0.0
+            })
+        );
+        assert_eq!(
+            with(&|p| p.confirm_time_s = -1.0),
+            Some(E::ConfirmTime(-1.0))
+        );
+        assert_eq!(
+            with(&|p| p.stop_speed = 2.0),
+            Some(E::StopSpeed {
+                stop_speed: 2.0,
+                fall_speed: 1.6
+            })
+        );
+        assert_eq!(
+            with(&|p| p.velocity_window_s = 0.01),
+            Some(E::VelocityWindow {
+                seconds: 0.01,
+                fps: 30.0
+            })
+        );
+        // the rules' invariants are the rules' error
+        let mut p = FallParams::default();
+        p.rules.lying_max_hip = 0.0;
+        assert!(matches!(p.check(), Err(Error::PostureRules(_))));
     }
 
     #[test]

@@ -118,9 +118,79 @@ impl Default for FallParams {
     }
 }
 
+/// A [`FallParams`] setting that breaks one of its invariants (the posture
+/// rules' own are [`PostureRulesError`](super::PostureRulesError)s).
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum FallParamsError {
+    /// A rate, time, speed, height or ratio that is not finite and positive.
+    #[error("fall setting {name} must be finite and positive, got {value}")]
+    NotPositive {
+        /// The setting.
+        name: &'static str,
+        /// The value given.
+        value: f32,
+    },
+    /// [`FallParams::confirm_time_s`] negative or not finite.
+    #[error("fall setting confirm_time_s must be finite and non-negative, got {0}")]
+    ConfirmTime(f32),
+    /// [`FallParams::stop_speed`] not below [`FallParams::fall_speed`].
+    #[error("fall setting stop_speed must be below fall_speed ({fall_speed}), got {stop_speed}")]
+    StopSpeed {
+        /// The speed that ends a descent, as given.
+        stop_speed: f32,
+        /// The speed that starts a fall.
+        fall_speed: f32,
+    },
+    /// [`FallParams::velocity_window_s`] shorter than 2 frames at
+    /// [`FallParams::fps`].
+    #[error(
+        "fall setting velocity_window_s must span at least 2 frames at {fps} fps, got {seconds} s"
+    )]
+    VelocityWindow {
+        /// The window given, seconds.
+        seconds: f32,
+        /// The frame rate.
+        fps: f32,
+    },
+}
+
+/// Fall-detector settings whose invariants hold, the posture rules' too
+/// (made by [`FallParams::check`]); they read as the [`FallParams`] they were
+/// checked from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CheckedFallParams(FallParams);
+
+impl std::ops::Deref for CheckedFallParams {
+    type Target = FallParams;
+
+    fn deref(&self) -> &FallParams {
+        &self.0
+    }
+}
+
 impl FallParams {
-    /// Checks every field; the error names the first bad one.
+    /// Checks every setting, then the posture rules, into the checked form.
+    ///
+    /// # Errors
+    /// [`Error::FallParams`] naming the first setting that breaks its
+    /// invariant, else the rules' [`Error::PostureRules`].
+    pub fn check(self) -> Result<CheckedFallParams, Error> {
+        self.invariants()?;
+        self.rules.validate()?;
+        Ok(CheckedFallParams(self))
+    }
+
+    /// Checks every setting; see [`FallParams::check`].
+    ///
+    /// # Errors
+    /// As [`FallParams::check`].
     pub fn validate(&self) -> Result<(), Error> {
+        self.check().map(|_| ())
+    }
+
+    /// The detector's own invariants (not the rules').
+    fn invariants(&self) -> Result<(), FallParamsError> {
         let positive = [
             ("fps", self.fps),
             ("velocity_window_s", self.velocity_window_s),
@@ -139,42 +209,27 @@ impl FallParams {
             ("skeleton_cloud_tolerance", self.skeleton_cloud_tolerance),
             ("skeleton_backing_speed", self.skeleton_backing_speed),
         ];
-        for (name, v) in positive {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(Error::InvalidParameter {
-                    name,
-                    reason: format!("must be finite and positive, got {v}"),
-                });
+        for (name, value) in positive {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(FallParamsError::NotPositive { name, value });
             }
         }
         if !(self.confirm_time_s.is_finite() && self.confirm_time_s >= 0.0) {
-            return Err(Error::InvalidParameter {
-                name: "confirm_time_s",
-                reason: format!(
-                    "must be finite and non-negative, got {}",
-                    self.confirm_time_s
-                ),
-            });
+            return Err(FallParamsError::ConfirmTime(self.confirm_time_s));
         }
         if self.stop_speed >= self.fall_speed {
-            return Err(Error::InvalidParameter {
-                name: "stop_speed",
-                reason: format!(
-                    "must be below fall_speed ({}), got {}",
-                    self.fall_speed, self.stop_speed
-                ),
+            return Err(FallParamsError::StopSpeed {
+                stop_speed: self.stop_speed,
+                fall_speed: self.fall_speed,
             });
         }
         if self.frames(self.velocity_window_s) < 2 {
-            return Err(Error::InvalidParameter {
-                name: "velocity_window_s",
-                reason: format!(
-                    "must span at least 2 frames at {} fps, got {} s",
-                    self.fps, self.velocity_window_s
-                ),
+            return Err(FallParamsError::VelocityWindow {
+                seconds: self.velocity_window_s,
+                fps: self.fps,
             });
         }
-        self.rules.validate()
+        Ok(())
     }
 
     /// A duration in whole frames (rounded).

@@ -71,64 +71,105 @@ impl Default for FloorParams {
     }
 }
 
+/// A [`FloorParams`] setting that breaks one of its invariants.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum FloorParamsError {
+    /// [`FloorParams::iterations`] or [`FloorParams::max_planes`] is zero.
+    #[error("floor setting {name} must be at least 1")]
+    ZeroCount {
+        /// The setting.
+        name: &'static str,
+    },
+    /// [`FloorParams::confidence`] outside `(0, 1)`.
+    #[error("floor setting confidence must be in (0, 1), got {0}")]
+    Confidence(f32),
+    /// [`FloorParams::inlier_distance`] not finite and positive.
+    #[error("floor setting inlier_distance must be finite and positive, got {0}")]
+    InlierDistance(f32),
+    /// [`FloorParams::min_inlier_share`] outside `(0, 1]`.
+    #[error("floor setting min_inlier_share must be in (0, 1], got {0}")]
+    MinInlierShare(f32),
+    /// [`FloorParams::expected_up`] zero or not finite.
+    #[error("floor setting expected_up must be a finite non-zero vector, got {0:?}")]
+    ExpectedUp([f32; 3]),
+    /// [`FloorParams::max_tilt_deg`] outside `(0, 90)` degrees.
+    #[error("floor setting max_tilt_deg must be in (0, 90), got {0}")]
+    MaxTilt(f32),
+    /// [`FloorParams::min_extent`] negative or not finite.
+    #[error("floor setting min_extent must be finite and non-negative, got {0}")]
+    MinExtent(f32),
+    /// [`FloorParams::max_below_share`] outside `[0, 1]`.
+    #[error("floor setting max_below_share must be in [0, 1], got {0}")]
+    MaxBelowShare(f32),
+    /// [`FloorParams::max_eval_points`] below 3.
+    #[error("floor setting max_eval_points must be at least 3, got {0}")]
+    MaxEvalPoints(usize),
+}
+
+/// Floor settings whose invariants hold (made by [`FloorParams::check`]);
+/// they read as the [`FloorParams`] they were checked from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CheckedFloorParams(FloorParams);
+
+impl std::ops::Deref for CheckedFloorParams {
+    type Target = FloorParams;
+
+    fn deref(&self) -> &FloorParams {
+        &self.0
+    }
+}
+
 impl FloorParams {
-    /// Checks every field; the error names the first bad one.
+    /// Checks every setting into the checked form.
+    ///
+    /// # Errors
+    /// The [`FloorParamsError`] of the first setting that breaks its
+    /// invariant.
+    pub fn check(self) -> Result<CheckedFloorParams, FloorParamsError> {
+        self.invariants()?;
+        Ok(CheckedFloorParams(self))
+    }
+
+    /// Checks every setting; see [`FloorParams::check`].
+    ///
+    /// # Errors
+    /// [`Error::FloorParams`] naming the first broken invariant.
     pub fn validate(&self) -> Result<(), Error> {
-        let bad =
-            |name: &'static str, reason: String| Err(Error::InvalidParameter { name, reason });
+        Ok(self.invariants()?)
+    }
+
+    fn invariants(&self) -> Result<(), FloorParamsError> {
+        use FloorParamsError as E;
         if self.iterations == 0 {
-            return bad("iterations", "must be at least 1".into());
+            return Err(E::ZeroCount { name: "iterations" });
         }
         if !(self.confidence > 0.0 && self.confidence < 1.0) {
-            return bad(
-                "confidence",
-                format!("must be in (0, 1), got {}", self.confidence),
-            );
+            return Err(E::Confidence(self.confidence));
         }
         if !(self.inlier_distance.is_finite() && self.inlier_distance > 0.0) {
-            return bad(
-                "inlier_distance",
-                format!("must be finite and positive, got {}", self.inlier_distance),
-            );
+            return Err(E::InlierDistance(self.inlier_distance));
         }
         if !(self.min_inlier_share > 0.0 && self.min_inlier_share <= 1.0) {
-            return bad(
-                "min_inlier_share",
-                format!("must be in (0, 1], got {}", self.min_inlier_share),
-            );
+            return Err(E::MinInlierShare(self.min_inlier_share));
         }
         if !self.expected_up.is_finite() || self.expected_up.length() < 1e-6 {
-            return bad(
-                "expected_up",
-                format!("must be a finite non-zero vector, got {}", self.expected_up),
-            );
+            return Err(E::ExpectedUp(self.expected_up.to_array()));
         }
         if !(self.max_tilt_deg > 0.0 && self.max_tilt_deg < 90.0) {
-            return bad(
-                "max_tilt_deg",
-                format!("must be in (0, 90), got {}", self.max_tilt_deg),
-            );
+            return Err(E::MaxTilt(self.max_tilt_deg));
         }
         if self.max_planes == 0 {
-            return bad("max_planes", "must be at least 1".into());
+            return Err(E::ZeroCount { name: "max_planes" });
         }
         if !(self.min_extent.is_finite() && self.min_extent >= 0.0) {
-            return bad(
-                "min_extent",
-                format!("must be finite and non-negative, got {}", self.min_extent),
-            );
+            return Err(E::MinExtent(self.min_extent));
         }
         if !(self.max_below_share >= 0.0 && self.max_below_share <= 1.0) {
-            return bad(
-                "max_below_share",
-                format!("must be in [0, 1], got {}", self.max_below_share),
-            );
+            return Err(E::MaxBelowShare(self.max_below_share));
         }
         if self.max_eval_points < 3 {
-            return bad(
-                "max_eval_points",
-                format!("must be at least 3, got {}", self.max_eval_points),
-            );
+            return Err(E::MaxEvalPoints(self.max_eval_points));
         }
         Ok(())
     }
@@ -488,10 +529,7 @@ mod tests {
         };
         assert!(matches!(
             estimate_floor(&[Vec3::ZERO; 5], &bad, &mut rng),
-            Err(Error::InvalidParameter {
-                name: "max_tilt_deg",
-                ..
-            })
+            Err(Error::FloorParams(FloorParamsError::MaxTilt(95.0)))
         ));
         for bad in [
             FloorParams {
@@ -529,6 +567,40 @@ mod tests {
         ] {
             assert!(bad.validate().is_err(), "{bad:?}");
         }
+        use FloorParamsError as E;
+        let with = |f: &dyn Fn(&mut FloorParams)| {
+            let mut p = FloorParams::default();
+            f(&mut p);
+            p.check().map(|_| ())
+        };
+        assert_eq!(with(&|_| ()), Ok(()));
+        assert_eq!(
+            with(&|p| p.iterations = 0),
+            Err(E::ZeroCount { name: "iterations" })
+        );
+        assert_eq!(with(&|p| p.confidence = 1.0), Err(E::Confidence(1.0)));
+        assert!(matches!(
+            with(&|p| p.inlier_distance = f32::NAN),
+            Err(E::InlierDistance(v)) if v.is_nan()
+        ));
+        assert_eq!(
+            with(&|p| p.min_inlier_share = 0.0),
+            Err(E::MinInlierShare(0.0))
+        );
+        assert_eq!(
+            with(&|p| p.expected_up = Vec3::ZERO),
+            Err(E::ExpectedUp([0.0; 3]))
+        );
+        assert_eq!(
+            with(&|p| p.max_planes = 0),
+            Err(E::ZeroCount { name: "max_planes" })
+        );
+        assert_eq!(with(&|p| p.min_extent = -1.0), Err(E::MinExtent(-1.0)));
+        assert_eq!(
+            with(&|p| p.max_below_share = 2.0),
+            Err(E::MaxBelowShare(2.0))
+        );
+        assert_eq!(with(&|p| p.max_eval_points = 2), Err(E::MaxEvalPoints(2)));
     }
 
     #[test]

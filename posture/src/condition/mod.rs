@@ -23,6 +23,13 @@ mod track;
 
 pub use cloud::CloudSummary;
 pub use fall::{FallDetector, Observation};
-pub use fall_types::{FallConfirmation, FallEvent, FallParams, FallSource};
-pub use floor::{estimate_floor, estimate_floor_seeded, FloorEstimate, FloorParams};
-pub use rules::{Classification, PostureFeatures, PostureRules};
+pub use fall_types::{
+    CheckedFallParams, FallConfirmation, FallEvent, FallParams, FallParamsError, FallSource,
+};
+pub use floor::{
+    estimate_floor, estimate_floor_seeded, CheckedFloorParams, FloorEstimate, FloorParams,
+    FloorParamsError,
+};
+pub use rules::{
+    CheckedPostureRules, Classification, PostureFeatures, PostureRules, PostureRulesError,
+};

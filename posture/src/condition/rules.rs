@@ -151,10 +151,77 @@ pub struct Classification {
     pub features: PostureFeatures,
 }
 
+/// A [`PostureRules`] threshold that breaks one of its invariants.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum PostureRulesError {
+    /// A height threshold outside `(0, 1.5]` (a fraction of the stature).
+    #[error("posture rule {name} must be a fraction of body height in (0, 1.5], got {value}")]
+    Fraction {
+        /// The threshold.
+        name: &'static str,
+        /// The value given.
+        value: f32,
+    },
+    /// An angle threshold outside `(0, 180)` degrees.
+    #[error("posture rule {name} must be an angle in (0, 180) degrees, got {value}")]
+    Angle {
+        /// The threshold.
+        name: &'static str,
+        /// The value given.
+        value: f32,
+    },
+    /// The stature bounds out of order, not positive or not finite: they
+    /// must satisfy `0 < min_body_height <= default_body_height <=
+    /// max_body_height < inf` (and `min_body_height < max_body_height`).
+    #[error(
+        "posture rules need 0 < min_body_height <= default_body_height <= max_body_height, \
+         got {min} <= {default} <= {max}"
+    )]
+    BodyHeights {
+        /// [`PostureRules::min_body_height`].
+        min: f32,
+        /// [`PostureRules::default_body_height`].
+        default: f32,
+        /// [`PostureRules::max_body_height`].
+        max: f32,
+    },
+}
+
+/// Posture rules whose invariants hold (made by [`PostureRules::check`]);
+/// they read as the [`PostureRules`] they were checked from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CheckedPostureRules(PostureRules);
+
+impl std::ops::Deref for CheckedPostureRules {
+    type Target = PostureRules;
+
+    fn deref(&self) -> &PostureRules {
+        &self.0
+    }
+}
+
 impl PostureRules {
     /// Checks that fractions are in `(0, 1.5]`, angles in `(0, 180)`, and the
-    /// stature bounds ordered and positive.
+    /// stature bounds ordered and positive, into the checked form.
+    ///
+    /// # Errors
+    /// The [`PostureRulesError`] of the first threshold that breaks its
+    /// invariant.
+    pub fn check(self) -> Result<CheckedPostureRules, PostureRulesError> {
+        self.invariants()?;
+        Ok(CheckedPostureRules(self))
+    }
+
+    /// Checks the thresholds; see [`PostureRules::check`].
+    ///
+    /// # Errors
+    /// [`Error::PostureRules`] naming the first broken invariant.
     pub fn validate(&self) -> Result<(), Error> {
+        Ok(self.invariants()?)
+    }
+
+    fn invariants(&self) -> Result<(), PostureRulesError> {
         let fractions = [
             ("standing_min_hip", self.standing_min_hip),
             ("bending_min_hip", self.bending_min_hip),
@@ -162,12 +229,9 @@ impl PostureRules {
             ("lying_max_hip", self.lying_max_hip),
             ("lying_max_head", self.lying_max_head),
         ];
-        for (name, v) in fractions {
-            if !(v > 0.0 && v <= 1.5) {
-                return Err(Error::InvalidParameter {
-                    name,
-                    reason: format!("a fraction of body height in (0, 1.5], got {v}"),
-                });
+        for (name, value) in fractions {
+            if !(value > 0.0 && value <= 1.5) {
+                return Err(PostureRulesError::Fraction { name, value });
             }
         }
         let angles = [
@@ -189,12 +253,9 @@ impl PostureRules {
             ),
             ("lying_min_inclination_deg", self.lying_min_inclination_deg),
         ];
-        for (name, v) in angles {
-            if !(v > 0.0 && v < 180.0) {
-                return Err(Error::InvalidParameter {
-                    name,
-                    reason: format!("an angle in (0, 180) degrees, got {v}"),
-                });
+        for (name, value) in angles {
+            if !(value > 0.0 && value < 180.0) {
+                return Err(PostureRulesError::Angle { name, value });
             }
         }
         let (lo, hi, def) = (
@@ -203,12 +264,10 @@ impl PostureRules {
             self.default_body_height,
         );
         if !(lo > 0.0 && lo < hi && hi.is_finite() && def >= lo && def <= hi) {
-            return Err(Error::InvalidParameter {
-                name: "default_body_height",
-                reason: format!(
-                    "need 0 < min_body_height <= default_body_height <= max_body_height, got \
-                     {lo} <= {def} <= {hi}"
-                ),
+            return Err(PostureRulesError::BodyHeights {
+                min: lo,
+                default: def,
+                max: hi,
             });
         }
         Ok(())
@@ -357,21 +416,35 @@ mod tests {
         };
         assert!(matches!(
             bad.validate(),
-            Err(Error::InvalidParameter {
+            Err(Error::PostureRules(PostureRulesError::Fraction {
                 name: "lying_max_hip",
                 ..
-            })
+            }))
         ));
         let bad = PostureRules {
             sitting_max_inclination_deg: f32::NAN,
             ..PostureRules::default()
         };
         assert!(bad.validate().is_err());
+        assert!(matches!(
+            bad.check(),
+            Err(PostureRulesError::Angle {
+                name: "sitting_max_inclination_deg",
+                ..
+            })
+        ));
         let bad = PostureRules {
             default_body_height: 3.0,
             ..PostureRules::default()
         };
-        assert!(bad.validate().is_err());
+        assert_eq!(
+            bad.check(),
+            Err(PostureRulesError::BodyHeights {
+                min: 0.9,
+                default: 3.0,
+                max: 2.3
+            })
+        );
     }
 
     #[test]

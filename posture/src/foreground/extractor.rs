@@ -5,7 +5,7 @@ use glam::Vec3;
 use super::background::check_size;
 use super::components::Components;
 use super::filter::median_filter;
-use super::{BackgroundModel, ForegroundParams, RunningBackground};
+use super::{BackgroundModel, CheckedForegroundParams, ForegroundParams, RunningBackground};
 use crate::{DepthImage, Error, Intrinsics, Plane, Sequence};
 
 /// The foreground of one frame.
@@ -82,7 +82,7 @@ enum Mode {
 /// reuses the output's too, so a steady-state frame allocates nothing.
 #[derive(Debug, Clone)]
 pub struct ForegroundExtractor {
-    params: ForegroundParams,
+    params: CheckedForegroundParams,
     intrinsics: Intrinsics,
     mode: Mode,
     /// Background depth (metres; 0 = none) or the previous frame.
@@ -110,7 +110,7 @@ impl ForegroundExtractor {
         intrinsics: Intrinsics,
         background: BackgroundModel,
     ) -> Result<Self, Error> {
-        params.validate()?;
+        let params = params.check()?;
         intrinsics.validate()?;
         let n = intrinsics.pixel_count();
         let scale = intrinsics.depth_scale as f32;

@@ -39,4 +39,4 @@ mod params;
 pub use background::{BackgroundModel, RunningBackground};
 pub use extractor::{Foreground, ForegroundExtractor};
 pub use filter::{median_filter, median_filter_reference};
-pub use params::ForegroundParams;
+pub use params::{CheckedForegroundParams, ForegroundParams, ForegroundParamsError};

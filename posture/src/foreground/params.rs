@@ -93,15 +93,72 @@ impl Default for ForegroundParams {
     }
 }
 
-fn bad(name: &'static str, reason: String) -> Error {
-    Error::InvalidParameter { name, reason }
+/// A [`ForegroundParams`] setting that breaks one of its invariants.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ForegroundParamsError {
+    /// A threshold, depth, margin, area or distance that is negative or not
+    /// finite.
+    #[error("foreground setting {name} must be finite and non-negative, got {value}")]
+    Negative {
+        /// The setting.
+        name: &'static str,
+        /// The value given.
+        value: f32,
+    },
+    /// [`ForegroundParams::max_depth`] not finite or not above
+    /// [`ForegroundParams::min_depth`].
+    #[error(
+        "foreground setting max_depth must be finite and above min_depth {min_depth}, \
+         got {max_depth}"
+    )]
+    MaxDepth {
+        /// The nearest depth kept.
+        min_depth: f32,
+        /// The farthest depth kept, as given.
+        max_depth: f32,
+    },
+    /// [`ForegroundParams::median_size`] other than 1, 3 or 5.
+    #[error("foreground setting median_size must be 1, 3 or 5, got {0}")]
+    MedianSize(usize),
+    /// [`ForegroundParams::learn_frames`] or
+    /// [`ForegroundParams::learn_support`] is zero.
+    #[error("foreground setting {name} must be at least 1")]
+    ZeroCount {
+        /// The setting.
+        name: &'static str,
+    },
+    /// [`ForegroundParams::reveal_frames`] outside `1..=255`.
+    #[error("foreground setting reveal_frames must be in 1..=255, got {0}")]
+    RevealFrames(usize),
+    /// [`ForegroundParams::update_rate`] outside `[0, 1]` (or NaN).
+    #[error("foreground setting update_rate must be in [0, 1], got {0}")]
+    UpdateRate(f32),
+}
+
+/// Foreground settings whose invariants hold (made by
+/// [`ForegroundParams::check`]); they read as the [`ForegroundParams`] they
+/// were checked from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CheckedForegroundParams(ForegroundParams);
+
+impl std::ops::Deref for CheckedForegroundParams {
+    type Target = ForegroundParams;
+
+    fn deref(&self) -> &ForegroundParams {
+        &self.0
+    }
 }
 
 impl ForegroundParams {
-    /// Checks every parameter; each broken invariant is an
-    /// [`Error::InvalidParameter`] naming the parameter.
-    pub fn validate(&self) -> Result<(), Error> {
-        for (name, v) in [
+    /// Checks every setting into the checked form.
+    ///
+    /// # Errors
+    /// The [`ForegroundParamsError`] of the first setting that breaks its
+    /// invariant.
+    pub fn check(self) -> Result<CheckedForegroundParams, ForegroundParamsError> {
+        use ForegroundParamsError as E;
+        for (name, value) in [
             ("bg_threshold_min", self.bg_threshold_min),
             ("bg_threshold_quadratic", self.bg_threshold_quadratic),
             ("min_depth", self.min_depth),
@@ -112,46 +169,44 @@ impl ForegroundParams {
             ("attach_distance", self.attach_distance),
             ("min_part_area", self.min_part_area),
         ] {
-            if !v.is_finite() || v < 0.0 {
-                return Err(bad(
-                    name,
-                    format!("must be finite and non-negative, got {v}"),
-                ));
+            if !value.is_finite() || value < 0.0 {
+                return Err(E::Negative { name, value });
             }
         }
         if !self.max_depth.is_finite() || self.max_depth <= self.min_depth {
-            return Err(bad(
-                "max_depth",
-                format!(
-                    "must be finite and above min_depth {}, got {}",
-                    self.min_depth, self.max_depth
-                ),
-            ));
+            return Err(E::MaxDepth {
+                min_depth: self.min_depth,
+                max_depth: self.max_depth,
+            });
         }
         if ![1, 3, 5].contains(&self.median_size) {
-            return Err(bad(
-                "median_size",
-                format!("must be 1, 3 or 5, got {}", self.median_size),
-            ));
+            return Err(E::MedianSize(self.median_size));
         }
         if self.learn_frames == 0 {
-            return Err(bad("learn_frames", "must be at least 1".into()));
+            return Err(E::ZeroCount {
+                name: "learn_frames",
+            });
         }
         if self.learn_support == 0 {
-            return Err(bad("learn_support", "must be at least 1".into()));
+            return Err(E::ZeroCount {
+                name: "learn_support",
+            });
         }
         if self.reveal_frames == 0 || self.reveal_frames > 255 {
-            return Err(bad(
-                "reveal_frames",
-                format!("must be in 1..=255, got {}", self.reveal_frames),
-            ));
+            return Err(E::RevealFrames(self.reveal_frames));
         }
         if !(0.0..=1.0).contains(&self.update_rate) {
-            return Err(bad(
-                "update_rate",
-                format!("must be in [0, 1], got {}", self.update_rate),
-            ));
+            return Err(E::UpdateRate(self.update_rate));
         }
+        Ok(CheckedForegroundParams(self))
+    }
+
+    /// Checks every setting; see [`ForegroundParams::check`].
+    ///
+    /// # Errors
+    /// [`Error::ForegroundParams`] naming the first broken invariant.
+    pub fn validate(&self) -> Result<(), Error> {
+        self.check()?;
         Ok(())
     }
 
