@@ -3,7 +3,7 @@
 
 use std::time::Instant;
 
-use posture::{foreground::BackgroundModel, Pipeline, PipelineParams};
+use posture::{BackgroundModel, Pipeline, PipelineParams};
 use posture_synth::{Bvh, RenderConfig, SyntheticScene};
 
 /// A rendered clip held in memory: the bundled walk of `posture demo`.

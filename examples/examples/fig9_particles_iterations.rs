@@ -18,8 +18,8 @@
 use std::fmt::Write as _;
 
 use plotters::prelude::*;
-use posture::eval::Accuracy;
 use posture::run::quantile;
+use posture::Accuracy;
 use posture::{Pipeline, PipelineParams};
 use posture_examples::figures::{self, Clip, Rect, Sheet, INK};
 

@@ -19,8 +19,8 @@ use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use posture::eval::Accuracy;
 use posture::fitness::{FitnessForm, NodeWeighting};
+use posture::Accuracy;
 use posture::{Joint, Pipeline, PipelineParams, Sequence};
 
 /// The settings that can be overridden, with a one-line meaning each.

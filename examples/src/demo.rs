@@ -4,7 +4,7 @@
 use std::path::Path;
 use std::time::Instant;
 
-use posture::eval::Accuracy;
+use posture::Accuracy;
 use posture::{Joint, Pipeline, Sequence};
 use posture_synth::{rerender_sequence, Bvh, RenderConfig};
 

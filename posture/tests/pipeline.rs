@@ -122,7 +122,7 @@ fn partial_cost_equals_full_cost() {
     let ev = Evidence::new(&nodes, &vec![2; nodes.len()], NodeWeighting::Uniform, None).unwrap();
     let params = FitnessParams::default();
     let l = dh_skeleton::HumanModel::average_adult_lengths(1.8).map(|v| v as f32);
-    let q = posture::tracker::tpose_angles();
+    let q = posture::tpose_angles();
     let hip = f.joints.get(Joint::CenterHip).unwrap();
     let root = [hip.x, hip.y, hip.z, 0.1, 0.0, 0.0];
     let mut fk = Vec::new();
@@ -192,6 +192,53 @@ fn invalid_tracker_settings_are_rejected() {
         );
     }
     assert!(Tracker::new(TrackerParams::default(), glam::Vec3::ZERO).is_err());
+}
+
+#[test]
+fn invalid_pipeline_settings_are_rejected_by_the_stage_they_belong_to() {
+    use posture::{
+        Error, ForegroundParams, ForegroundParamsError, Intrinsics, PipelineParamsError,
+        TrackerParams,
+    };
+    let k = Intrinsics::centered(64, 48, 60.0);
+    let new = |p: PipelineParams| Pipeline::new(p, k, BackgroundModel::None, None);
+    assert!(PipelineParams::default().check().is_ok());
+    assert!(new(PipelineParams::default()).is_ok());
+    let no_signals = PipelineParams {
+        signals_per_frame: 0,
+        ..PipelineParams::default()
+    };
+    assert!(matches!(
+        new(no_signals.clone()),
+        Err(Error::PipelineParams(
+            PipelineParamsError::ZeroSignalsPerFrame
+        ))
+    ));
+    assert!(no_signals.validate().is_err());
+    let bad_foreground = PipelineParams {
+        foreground: ForegroundParams {
+            median_size: 2,
+            ..ForegroundParams::default()
+        },
+        ..PipelineParams::default()
+    };
+    assert!(matches!(
+        new(bad_foreground),
+        Err(Error::ForegroundParams(ForegroundParamsError::MedianSize(
+            2
+        )))
+    ));
+    let mut bad_gng = PipelineParams::default();
+    bad_gng.gng.lambda = 0;
+    assert!(matches!(bad_gng.check(), Err(Error::Gng(_))));
+    let bad_tracker = PipelineParams {
+        tracker: TrackerParams {
+            particles: 0,
+            ..TrackerParams::default()
+        },
+        ..PipelineParams::default()
+    };
+    assert!(matches!(bad_tracker.check(), Err(Error::TrackerParams(_))));
 }
 
 #[test]

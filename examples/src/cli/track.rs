@@ -3,11 +3,11 @@
 use std::path::{Path, PathBuf};
 
 use clap::Args;
-use posture::eval::Accuracy;
 use posture::run::{
     quantile, score, track_sequence, track_sequence_with, RunEnd, RunParams, RunSink,
     TrackedSequence,
 };
+use posture::Accuracy;
 use posture::{FallEvent, FrameOutput, JointSet, Label, Sequence};
 
 use super::outdir::{check_out_dir, OutputFiles};

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use posture::eval::Accuracy;
+use posture::Accuracy;
 use posture::{
     estimate_floor_seeded, BackgroundModel, DepthImage, FloorParams, ForegroundExtractor,
     ForegroundParams, Intrinsics, JointSet, Plane, RunningBackground, Skeleton,
@@ -129,7 +129,7 @@ impl UrFall {
         let sample: Vec<DepthImage> = frames.iter().step_by(step).map(|f| f.1.clone()).collect();
         let background = RunningBackground::learn(&sample, &k, &p)?;
         let img = background.to_image(k.depth_scale)?;
-        let scene = posture::pipeline::depth_points(&k, &img, 2);
+        let scene = posture::depth_points(&k, &img, 2);
         let floor = estimate_floor_seeded(&scene, &FloorParams::default())
             .ok()
             .map(|e| e.plane);
