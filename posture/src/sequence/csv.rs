@@ -26,6 +26,10 @@ pub const MAX_COORDINATE: f32 = 100_000.0;
 
 /// The header of `joints.csv`.
 pub const JOINTS_HEADER: &str = "frame,joint,x,y,z";
+/// The header of a `joints.csv` written by `posture track`, which adds each
+/// joint's confidence in `[0, 1]`; read like [`JOINTS_HEADER`]'s files (the
+/// confidence is checked and not kept).
+const JOINTS_CONFIDENCE_HEADER: &str = "frame,joint,x,y,z,confidence";
 /// The header of `labels.csv`.
 pub const LABELS_HEADER: &str = "frame,label";
 
@@ -140,12 +144,32 @@ pub(crate) struct JointRow {
     pub position: Vec3,
 }
 
-/// Parses `joints.csv` rows, rejecting duplicates of (frame, joint).
+/// Whether `text` starts (after blank lines) with the header of a tracked
+/// `joints.csv`, [`JOINTS_CONFIDENCE_HEADER`].
+fn has_confidence_column(text: &str) -> bool {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    text.lines()
+        .find(|l| !l.trim().is_empty())
+        .is_some_and(|l| {
+            l.split(',')
+                .map(str::trim)
+                .eq(JOINTS_CONFIDENCE_HEADER.split(','))
+        })
+}
+
+/// Parses `joints.csv` rows, rejecting duplicates of (frame, joint). The
+/// tool's own files, with a sixth column `confidence` (a number in `[0, 1]`),
+/// are read too.
 pub(crate) fn joint_rows(path: &Path) -> Result<Vec<JointRow>, Error> {
     let text = read_text(path)?;
     let mut seen: HashMap<(usize, Joint), usize> = HashMap::new();
     let mut out = Vec::new();
-    for row in rows(path, &text, Some(JOINTS_HEADER), 5..=5)? {
+    let (header, columns) = if has_confidence_column(&text) {
+        (JOINTS_CONFIDENCE_HEADER, 6..=6)
+    } else {
+        (JOINTS_HEADER, 5..=5)
+    };
+    for row in rows(path, &text, Some(header), columns)? {
         let (line, f) = (row.line, &row.fields);
         let frame = parse_frame(path, line, f[0])?;
         let joint: Joint = f[1]
@@ -154,6 +178,15 @@ pub(crate) fn joint_rows(path: &Path) -> Result<Vec<JointRow>, Error> {
         let x = parse_coord(path, line, "x", f[2])?;
         let y = parse_coord(path, line, "y", f[3])?;
         let z = parse_coord(path, line, "z", f[4])?;
+        if let Some(c) = f.get(5) {
+            if !c.parse::<f32>().is_ok_and(|c| (0.0..=1.0).contains(&c)) {
+                return Err(csv_error(
+                    path,
+                    line,
+                    format!("confidence {c:?} is not a number in [0, 1]"),
+                ));
+            }
+        }
         if let Some(first) = seen.insert((frame, joint), line) {
             return Err(csv_error(
                 path,
