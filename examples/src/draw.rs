@@ -93,6 +93,34 @@ impl Canvas {
         }
     }
 
+    /// A circle outline of radius `r` and the given stroke width.
+    pub fn ring(&mut self, x: f64, y: f64, r: f64, width: f64, c: Rgb) {
+        let outer = r + width / 2.0;
+        let inner = (r - width / 2.0).max(0.0);
+        let ri = outer.ceil() as i64;
+        let (cx, cy) = (x.round() as i64, y.round() as i64);
+        for dy in -ri..=ri {
+            for dx in -ri..=ri {
+                let d2 = (dx * dx + dy * dy) as f64;
+                if d2 <= outer * outer && d2 >= inner * inner {
+                    self.set(cx + dx, cy + dy, c);
+                }
+            }
+        }
+    }
+
+    /// A frame of `width` pixels around the whole canvas.
+    pub fn border(&mut self, width: u32, c: Rgb) {
+        for v in 0..self.height {
+            for u in 0..self.width {
+                let edge = u.min(v).min(self.width - 1 - u).min(self.height - 1 - v);
+                if edge < width {
+                    self.set(i64::from(u), i64::from(v), c);
+                }
+            }
+        }
+    }
+
     /// A line of the given width.
     pub fn line(&mut self, a: (f64, f64), b: (f64, f64), width: f64, c: Rgb) {
         let len = ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();

@@ -109,6 +109,14 @@ pub struct RunEnd {
     pub interrupted: bool,
     /// The floor used (from `sequence.json` or estimated).
     pub floor: Option<Plane>,
+    /// The frame rate the run used: the sequence's, else [`DEFAULT_FPS`].
+    pub fps: f64,
+    /// The body's link lengths `l1..l8` (metres, in the order of
+    /// [`dh_skeleton::HumanModel`]'s table) as the tracker held them at the
+    /// end: measured by the initial step, or an average adult's of the
+    /// observed height when the first fit was not a T-pose. `None` when no
+    /// person was ever fitted.
+    pub lengths: Option<[f32; crate::body::N_LENGTHS]>,
 }
 
 /// Whether a frame-reading error is the frame's own (skip it) rather than
@@ -155,6 +163,8 @@ pub fn track_sequence_with(
         skipped: Vec::new(),
         interrupted: false,
         floor,
+        fps,
+        lengths: None,
     };
     let mut last_error = None;
     for i in 0..n {
@@ -197,6 +207,9 @@ pub fn track_sequence_with(
             }
         }
         let ms = t.elapsed().as_secs_f64() * 1e3;
+        if out.status != crate::tracker::TrackStatus::NoPerson {
+            end.lengths = Some(pipeline.tracker().lengths());
+        }
         sink.frame(i, &out, label, ms)?;
     }
     if end.done > 0 && end.skipped.len() == end.done && !end.interrupted {

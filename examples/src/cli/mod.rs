@@ -16,14 +16,24 @@ use clap::{Args, Parser, Subcommand};
 use posture::run::RunParams;
 use posture::TrackerParams;
 
+mod batch;
 mod convert;
 mod outdir;
+mod outputs;
+mod overlay;
 mod progress;
+mod sink;
+mod smooth;
 mod track;
 
 pub use convert::{convert, ConvertArgs};
-pub use outdir::{check_out_dir, OutputFiles, OUTPUT_FILES};
+pub use outdir::{check_out_dir, FrameRecord, OutputFiles, OUTPUT_FILES, OVERLAY_DIR};
+pub use outputs::{
+    FrameStatus, OutputOpts, RunInfo, FRAMES_HEADER, LENGTH_NAMES, TRACKED_JOINTS_HEADER,
+};
+pub use overlay::overlay;
 pub use progress::Progress;
+pub use smooth::{JointSmoother, OneEuroParams, SmoothError};
 pub use track::{
     condition_json, evaluate, evaluation_json, track, track_with_progress, EvaluateArgs, TrackArgs,
 };
@@ -35,10 +45,13 @@ const AFTER_HELP: &str = "\
 Outputs: an --out folder is checked before any work: it must not be a file, \
 must be writable, and must be neither the input sequence, nor inside it, nor \
 a folder holding a sequence. An --out that already holds the outputs of an \
-earlier run (joints.csv, labels.csv, events.csv) is refused unless --force is \
+earlier run (joints.csv, labels.csv, events.csv, frames.csv, run.json, \
+motion.bvh, overlay/) is refused unless --force is \
 given; with --force the new files are written under temporary names and \
-replace the old ones only once all of them are complete, so a failed or \
-interrupted run never leaves files of two runs side by side.
+replace the old ones (all of them, also those this run does not write) \
+only once all of them are complete, so a failed or interrupted run never \
+leaves files of two runs side by side. With several sequences, each one's \
+outputs go into DIR/<sequence folder name>/.
 
 Exit codes: 0 success, 1 failure (unreadable input, unwritable output), \
 2 usage error or refused --out, 130 interrupted (Ctrl-C or SIGTERM; the \
@@ -61,8 +74,10 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Track a sequence folder: joints.csv, labels.csv, events.csv in --out
-    /// and one JSON line on stdout.
+    /// Track sequence folders: joints.csv (with each joint's confidence),
+    /// labels.csv, events.csv, frames.csv (time, status, cost) and run.json
+    /// (floor, link lengths) in --out, and one JSON line on stdout per
+    /// sequence.
     #[command(after_help = AFTER_HELP)]
     Track(TrackArgs),
     /// Track a sequence folder and score it against its joints.csv and
@@ -137,6 +152,9 @@ pub enum CliError {
     /// The synthetic depth camera failed.
     #[error(transparent)]
     Synth(#[from] posture_synth::Error),
+    /// Some sequences of a batch failed (each has its line on stdout).
+    #[error("{0}")]
+    Batch(String),
     /// Writing output failed.
     #[error("{path}: {source}")]
     Io {
@@ -307,7 +325,7 @@ mod tests {
             panic!("not track")
         };
         assert_eq!(a.out, PathBuf::from("dir"));
-        assert_eq!(a.sequence, PathBuf::from("seq"));
+        assert_eq!(a.sequences, vec![PathBuf::from("seq")]);
         assert!(parse(&["track", "seq", "--out", "o", "-q"]).unwrap().quiet);
         // -q is never a second sequence folder
         assert!(parse(&["track", "seq", "-q", "--out", "o"]).is_ok());

@@ -1,26 +1,28 @@
-//! `posture track` and `posture evaluate`.
+//! `posture track` and `posture evaluate`: the options, one sequence's
+//! run and its JSON line (several sequences: `batch.rs`).
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use clap::Args;
 use posture::eval::Accuracy;
-use posture::run::{
-    quantile, score, track_sequence, track_sequence_with, RunEnd, RunParams, RunSink,
-    TrackedSequence,
-};
-use posture::{FallEvent, FrameOutput, JointSet, Label, Sequence};
+use posture::run::{quantile, score, track_sequence, RunEnd, RunParams, TrackedSequence};
+use posture::{FallEvent, Label, Sequence};
 
-use super::outdir::{check_out_dir, OutputFiles};
+use super::outdir::check_out_dir;
+use super::outputs::OutputOpts;
+use super::sink::{run_tool, Job, Record};
 use super::{run_params, CliError, Outcome, Progress, RunOpts};
 
 /// Options of `posture track`.
 #[derive(Debug, Clone, Args)]
 pub struct TrackArgs {
-    /// The sequence folder (intrinsics.json, depth/NNNNNN.png, ...).
-    #[arg(value_name = "SEQUENCE_DIR")]
-    pub sequence: PathBuf,
-    /// Folder for joints.csv, labels.csv and events.csv (created if needed;
-    /// see "Outputs" below).
+    /// The sequence folders (intrinsics.json, depth/NNNNNN.png, ...). With
+    /// several, they are tracked in parallel, each into
+    /// DIR/<folder name>/, each exactly as if it were tracked alone.
+    #[arg(value_name = "SEQUENCE_DIR", required = true, num_args = 1..)]
+    pub sequences: Vec<PathBuf>,
+    /// Folder for joints.csv, labels.csv, events.csv, frames.csv and
+    /// run.json (created if needed; see "Outputs" below).
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
     /// Replace the outputs of an earlier run in --out (all together, once
@@ -30,16 +32,21 @@ pub struct TrackArgs {
     /// Tracker settings.
     #[command(flatten)]
     pub run: RunOpts,
+    /// Extra outputs and smoothing.
+    #[command(flatten)]
+    pub outputs: OutputOpts,
 }
 
 /// Options of `posture evaluate`.
 #[derive(Debug, Clone, Args)]
 pub struct EvaluateArgs {
-    /// The sequence folder; it needs a joints.csv or a labels.csv.
-    #[arg(value_name = "SEQUENCE_DIR")]
-    pub sequence: PathBuf,
-    /// Also write joints.csv, labels.csv and events.csv into this folder
-    /// (see "Outputs" below).
+    /// The sequence folders; each needs a joints.csv or a labels.csv. With
+    /// several, they are run in parallel, each as if alone, with a line
+    /// each and a total.
+    #[arg(value_name = "SEQUENCE_DIR", required = true, num_args = 1..)]
+    pub sequences: Vec<PathBuf>,
+    /// Also write the outputs of `track` into this folder (one sub-folder
+    /// per sequence with several; see "Outputs" below).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Replace the outputs of an earlier run in --out.
@@ -51,6 +58,9 @@ pub struct EvaluateArgs {
     /// Tracker settings.
     #[command(flatten)]
     pub run: RunOpts,
+    /// Extra outputs and smoothing.
+    #[command(flatten)]
+    pub outputs: OutputOpts,
 }
 
 /// Tracks with a progress bar on stderr, keeping the whole run in memory
@@ -66,131 +76,6 @@ pub fn track_with_progress(
     Ok(tracked)
 }
 
-/// What the commands keep of a run: small per frame, so memory stays flat
-/// over any length of recording.
-#[derive(Debug, Default)]
-struct Record {
-    frame_ms: Vec<f64>,
-    /// Per frame looked at; `None` for a skipped frame.
-    labels: Vec<Option<Label>>,
-    falls: Vec<FallEvent>,
-    tracked: usize,
-    /// Scored against the ground truth (evaluate only).
-    accuracy: Option<Accuracy>,
-}
-
-/// The run's sink: the output files, the record, the progress bar.
-struct ToolSink<'a> {
-    files: Option<OutputFiles>,
-    record: Record,
-    bar: Progress,
-    truth: Option<&'a [JointSet]>,
-    skip: usize,
-    /// An error of our own (writing the outputs), kept with its type.
-    failure: Option<CliError>,
-}
-
-impl ToolSink<'_> {
-    fn keep(&mut self, r: Result<(), CliError>) -> Result<(), posture::Error> {
-        r.map_err(|e| {
-            let msg = e.to_string();
-            self.failure = Some(e);
-            posture::Error::InvalidParameter {
-                name: "out",
-                reason: msg,
-            }
-        })
-    }
-}
-
-impl RunSink for ToolSink<'_> {
-    fn frame(
-        &mut self,
-        i: usize,
-        out: &FrameOutput,
-        label: Label,
-        ms: f64,
-    ) -> Result<(), posture::Error> {
-        let r = &mut self.record;
-        r.frame_ms.push(ms);
-        r.labels.push(Some(label));
-        r.tracked += usize::from(out.status.is_tracked());
-        if let (Some(acc), Some(t)) = (r.accuracy.as_mut(), self.truth.and_then(|t| t.get(i))) {
-            if i >= self.skip {
-                acc.add(out.skeleton.as_ref(), t);
-            }
-        }
-        self.bar.set(i + 1);
-        let res = match self.files.as_mut() {
-            Some(f) => f.frame(i, out.skeleton.as_ref(), Some(label)),
-            None => Ok(()),
-        };
-        self.keep(res)
-    }
-
-    fn skipped(&mut self, i: usize, error: &posture::Error) -> Result<(), posture::Error> {
-        self.bar
-            .warn(&format!("posture: warning: frame {i} skipped: {error}"));
-        self.record.labels.push(None);
-        self.bar.set(i + 1);
-        Ok(())
-    }
-
-    fn fall(&mut self, ev: &FallEvent) -> Result<(), posture::Error> {
-        self.record.falls.push(*ev);
-        let res = match self.files.as_mut() {
-            Some(f) => f.fall(ev),
-            None => Ok(()),
-        };
-        self.keep(res)
-    }
-
-    fn stop(&self) -> bool {
-        super::interrupted()
-    }
-}
-
-/// Runs the tracker over `seq` into `out` (when given), with warnings and
-/// a progress bar; the outputs are made whole also when interrupted.
-fn run_tool(
-    seq: &Sequence,
-    params: &RunParams,
-    out: Option<&Path>,
-    quiet: bool,
-    skip: usize,
-) -> Result<(Record, RunEnd), CliError> {
-    for w in seq.warnings() {
-        eprintln!("posture: warning: {w}");
-    }
-    let files = out.map(OutputFiles::create).transpose()?;
-    let mut sink = ToolSink {
-        files,
-        record: Record {
-            accuracy: seq.ground_truth().map(|_| Accuracy::default()),
-            ..Record::default()
-        },
-        bar: Progress::new(seq.frame_count(), quiet),
-        truth: seq.ground_truth(),
-        skip,
-        failure: None,
-    };
-    let end = match track_sequence_with(seq, params, &mut sink) {
-        Ok(end) => end,
-        Err(e) => return Err(sink.failure.take().unwrap_or(CliError::Posture(e))),
-    };
-    sink.bar.finish();
-    if let Some(f) = sink.files.take() {
-        f.commit()?;
-    }
-    if end.interrupted {
-        eprintln!(
-            "posture: interrupted after {} of {} frames; the outputs hold those frames",
-            end.done, end.total
-        );
-    }
-    Ok((sink.record, end))
-}
-
 /// The fields every command's JSON line has about how the run went.
 fn run_fields(end: &RunEnd) -> serde_json::Value {
     serde_json::json!({
@@ -201,13 +86,13 @@ fn run_fields(end: &RunEnd) -> serde_json::Value {
     })
 }
 
-fn extend(line: &mut serde_json::Value, extra: serde_json::Value) {
+pub(crate) fn extend(line: &mut serde_json::Value, extra: serde_json::Value) {
     if let (Some(obj), serde_json::Value::Object(extra)) = (line.as_object_mut(), extra) {
         obj.extend(extra);
     }
 }
 
-fn outcome(end: &RunEnd) -> Outcome {
+pub(crate) fn outcome(end: &RunEnd) -> Outcome {
     if end.interrupted {
         Outcome::Interrupted
     } else {
@@ -219,25 +104,63 @@ fn fall_onsets(falls: &[FallEvent]) -> Vec<usize> {
     falls.iter().map(|f| f.onset_frame).collect()
 }
 
+/// The settings and checks shared by `track` and `evaluate`, before any
+/// work: the tracker's settings, the smoothing, and outputs that need an
+/// `--out`.
+pub(crate) fn checked_params(
+    run: &RunOpts,
+    outputs: &OutputOpts,
+    has_out: bool,
+) -> Result<RunParams, CliError> {
+    let params = run_params(run)?;
+    outputs
+        .smoothing()
+        .map_err(|e| CliError::Usage(e.to_string()))?;
+    if outputs.needs_out() && !has_out {
+        return Err(CliError::Usage(
+            "--overlay and --bvh write into --out: give --out DIR".into(),
+        ));
+    }
+    Ok(params)
+}
+
 /// `posture track`.
 pub fn track(args: &TrackArgs, quiet: bool) -> Result<Outcome, CliError> {
-    let params = run_params(&args.run)?;
-    let seq = Sequence::open(&args.sequence)?;
-    check_out_dir(&args.out, &args.sequence, args.force)?;
-    let (rec, end) = run_tool(&seq, &params, Some(&args.out), quiet, 0)?;
+    let params = checked_params(&args.run, &args.outputs, true)?;
+    if args.sequences.len() > 1 {
+        return super::batch::track_batch(args, &params, quiet);
+    }
+    let input = &args.sequences[0];
+    let seq = Sequence::open(input)?;
+    check_out_dir(&args.out, input, args.force)?;
+    let job = Job {
+        params: &params,
+        out: Some(&args.out),
+        outputs: &args.outputs,
+        quiet,
+        skip: 0,
+        prefix: "",
+    };
+    let (rec, end) = run_tool(&seq, &job)?;
+    println!("{}", track_line(&rec, &end));
+    Ok(outcome(&end))
+}
+
+/// The JSON line of one tracked sequence.
+pub(crate) fn track_line(rec: &Record, end: &RunEnd) -> serde_json::Value {
     let mut line = serde_json::json!({
         "frames": rec.labels.len(),
         "tracked_frames": rec.tracked,
+        "lost_frames": rec.lost,
         "ms_per_frame_median": round3(quantile(&rec.frame_ms, 0.5)),
         "ms_per_frame_p95": round3(quantile(&rec.frame_ms, 0.95)),
         "falls": fall_onsets(&rec.falls),
     });
-    extend(&mut line, run_fields(&end));
-    println!("{line}");
-    Ok(outcome(&end))
+    extend(&mut line, run_fields(end));
+    line
 }
 
-fn round3(v: f64) -> f64 {
+pub(crate) fn round3(v: f64) -> f64 {
     (v * 1000.0).round() / 1000.0
 }
 
@@ -258,7 +181,7 @@ pub fn evaluation_json(
     ))
 }
 
-fn scores_json(
+pub(crate) fn scores_json(
     seq: &Sequence,
     acc: &Accuracy,
     labels: &[Option<Label>],
@@ -336,27 +259,51 @@ fn condition_fields(
 
 /// `posture evaluate`.
 pub fn evaluate(args: &EvaluateArgs, quiet: bool) -> Result<Outcome, CliError> {
-    let params = run_params(&args.run)?;
-    let seq = Sequence::open(&args.sequence)?;
+    let params = checked_params(&args.run, &args.outputs, args.out.is_some())?;
+    if args.sequences.len() > 1 {
+        return super::batch::evaluate_batch(args, &params, quiet);
+    }
+    let input = &args.sequences[0];
+    let seq = open_with_truth(input)?;
+    if let Some(out) = &args.out {
+        check_out_dir(out, input, args.force)?;
+    }
+    let job = Job {
+        params: &params,
+        out: args.out.as_deref(),
+        outputs: &args.outputs,
+        quiet,
+        skip: args.skip,
+        prefix: "",
+    };
+    let (rec, end) = run_tool(&seq, &job)?;
+    println!("{}", evaluate_line(&seq, &rec, &end));
+    Ok(outcome(&end))
+}
+
+/// Opens a sequence that has something to evaluate against.
+pub(crate) fn open_with_truth(input: &std::path::Path) -> Result<Sequence, CliError> {
+    let seq = Sequence::open(input)?;
     if seq.ground_truth().is_none() && seq.labels().is_none() {
         return Err(CliError::Usage(format!(
             "{}: no joints.csv or labels.csv to evaluate against",
-            args.sequence.display()
+            input.display()
         )));
     }
-    if let Some(out) = &args.out {
-        check_out_dir(out, &args.sequence, args.force)?;
-    }
-    let (rec, end) = run_tool(&seq, &params, args.out.as_deref(), quiet, args.skip)?;
+    Ok(seq)
+}
+
+/// The JSON line of one evaluated sequence.
+pub(crate) fn evaluate_line(seq: &Sequence, rec: &Record, end: &RunEnd) -> serde_json::Value {
     let acc = rec.accuracy.clone().unwrap_or_default();
     let mut line = scores_json(
-        &seq,
+        seq,
         &acc,
         &rec.labels,
         &rec.falls,
         quantile(&rec.frame_ms, 0.5),
     );
-    extend(&mut line, run_fields(&end));
-    println!("{line}");
-    Ok(outcome(&end))
+    extend(&mut line, serde_json::json!({ "lost_frames": rec.lost }));
+    extend(&mut line, run_fields(end));
+    line
 }
