@@ -40,6 +40,12 @@ pub struct OutputOpts {
     /// hollow.
     #[arg(long)]
     pub overlay: bool,
+    /// Also write motion.bvh in --out: the fitted skeleton's motion with
+    /// its measured lengths (Y up on the floor, centimetres, ZXY rotations,
+    /// CMU bone names), which Blender imports and `posture render` reads.
+    /// Frames without a skeleton hold the pose before them.
+    #[arg(long)]
+    pub bvh: bool,
     /// Smooth the output joints over time with the One-Euro filter (Casiez
     /// et al. 2012); off by default. It changes joints.csv, the overlay,
     /// motion.bvh and the scores, not the tracker.
@@ -75,7 +81,7 @@ impl OutputOpts {
     /// Whether an output needs an `--out` folder.
     #[must_use]
     pub fn needs_out(&self) -> bool {
-        self.overlay
+        self.overlay || self.bvh
     }
 }
 

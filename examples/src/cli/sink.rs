@@ -232,7 +232,7 @@ pub(crate) fn run_tool(seq: &Sequence, job: &Job<'_>) -> Result<(Record, RunEnd)
         bar: Progress::new(seq.frame_count(), job.quiet),
         skip: job.skip,
         smoother: smoothing.map(JointSmoother::new),
-        keep_motion: false,
+        keep_motion: job.outputs.bvh && job.out.is_some(),
         prefix: job.prefix,
         failure: None,
     };
@@ -246,7 +246,16 @@ pub(crate) fn run_tool(seq: &Sequence, job: &Job<'_>) -> Result<(Record, RunEnd)
     record.info.floor = end.floor.map(|p| (p, seq.meta().floor.is_none()));
     record.info.lengths = end.lengths;
     if let Some(f) = sink.files.take() {
-        let whole = vec![("run.json", record.info.json())];
+        let mut whole = vec![("run.json", record.info.json())];
+        if sink.keep_motion {
+            match posture_synth::skeleton_bvh(&record.motion, 1.0 / end.fps, end.floor) {
+                Ok(text) => whole.push(("motion.bvh", text)),
+                Err(e) => eprintln!(
+                    "posture: warning: {}motion.bvh not written: {e}",
+                    job.prefix
+                ),
+            }
+        }
         f.commit(&whole)?;
     }
     if end.interrupted {

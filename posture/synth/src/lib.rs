@@ -4,7 +4,8 @@
 //!
 //! - [`Bvh`] reads a BVH file (`bvh.rs`) and maps its bones to the 16 joints
 //!   of the sequence format (`mapping.rs`; the table is in
-//!   [`Bvh`]'s docs).
+//!   [`Bvh`]'s docs); [`skeleton_bvh`] writes 16-joint skeletons as a BVH
+//!   that it reads back to the same joints (`bvh_write.rs`).
 //! - The body is a union of capsules along the bones (`body.rs`, radii per
 //!   bone in [`BodyShape`]'s docs).
 //! - [`CameraPlacement`] puts the camera relative to the subject's start
@@ -29,6 +30,7 @@ mod body;
 mod bvh;
 mod bvh_data;
 mod bvh_parse;
+mod bvh_write;
 mod config;
 mod error;
 mod joints_motion;
@@ -44,6 +46,7 @@ use std::path::Path;
 pub use body::BodyShape;
 pub use bvh::Bvh;
 pub use bvh_parse::{MAX_BVH_DEPTH, MAX_BVH_FRAMES, MAX_BVH_JOINTS};
+pub use bvh_write::{skeleton_bvh, BvhWorld};
 pub use config::{GroundTruth, RenderConfig, DETACHED_FIRST_FRAME_JUMP};
 pub use error::{BvhLimit, Error};
 pub use joints_motion::{JointMotion, JointsFormat, MSR_ACTION3D_FPS, UTKINECT_ID_RATE};
