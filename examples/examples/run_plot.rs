@@ -18,8 +18,11 @@ struct Cli {
     out: PathBuf,
 }
 
-/// (time, status, cost, confidence) of each row with a fit.
-fn read(path: &PathBuf) -> Result<Vec<(f64, String, f64, f64)>, Box<dyn std::error::Error>> {
+/// One row of `frames.csv` with a fit: time, status, cost, confidence.
+type Row = (f64, String, f64, f64);
+
+/// The rows with a fit.
+fn read(path: &PathBuf) -> Result<Vec<Row>, Box<dyn std::error::Error>> {
     let text = std::fs::read_to_string(path)?;
     let mut out = Vec::new();
     for line in text.lines().skip(1) {
@@ -67,7 +70,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .y_desc(label)
             .label_style((FONT_FAMILY, 12))
             .draw()?;
-        let value = |r: &(f64, String, f64, f64)| if pick == 3 { r.3 } else { r.2 };
+        let value = |r: &Row| if pick == 3 { r.3 } else { r.2 };
         chart.draw_series(LineSeries::new(rows.iter().map(|r| (r.0, value(r))), blue))?;
         chart.draw_series(
             rows.iter()
