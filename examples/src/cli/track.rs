@@ -18,7 +18,8 @@ use super::{run_params, CliError, Outcome, Progress, RunOpts};
 pub struct TrackArgs {
     /// The sequence folders (intrinsics.json, depth/NNNNNN.png, ...). With
     /// several, they are tracked in parallel, each into
-    /// DIR/<folder name>/, each exactly as if it were tracked alone.
+    /// DIR/NAME/ (NAME: the folder's own name), each exactly as if it
+    /// were tracked alone.
     #[arg(value_name = "SEQUENCE_DIR", required = true, num_args = 1..)]
     pub sequences: Vec<PathBuf>,
     /// Folder for joints.csv, labels.csv, events.csv, frames.csv and
