@@ -5,6 +5,7 @@
 use glam::Vec3;
 
 use super::layout::{root_entries, Full, HEADING, LENGTH_GROUPS, SCALES};
+use super::lengths::EAGER_FRAMES;
 use super::memory::{Candidate, Memory};
 use super::policy::standing_beats_tpose;
 use super::search::{Found, Reach, Searcher, Stage};
@@ -91,6 +92,7 @@ impl Searcher<'_> {
         if !self.engine.params.tpose_init {
             let m = Memory {
                 scales: Some([1.0; N_LENGTHS]),
+                eager_lengths: EAGER_FRAMES,
                 ..memory.clone()
             };
             let template = m.standing(root);
@@ -150,6 +152,7 @@ impl Searcher<'_> {
     ) -> Result<Candidate, Error> {
         let m = Memory {
             scales: Some([1.0; N_LENGTHS]),
+            eager_lengths: EAGER_FRAMES,
             ..memory.clone()
         };
         let standing = m.standing(root);
@@ -246,7 +249,7 @@ impl Searcher<'_> {
             &root_entries(),
             lo_hi,
             None,
-            Stage::Init,
+            Stage::Fresh,
         )?;
         let m = Memory {
             prev2: None,
@@ -257,7 +260,7 @@ impl Searcher<'_> {
             found.best,
             found.evaluations,
             TrackStatus::Reacquired,
-            Reach::Wide,
+            Reach::Fresh,
         )?;
         // Polished too, so that it competes fairly with a polished
         // prediction.

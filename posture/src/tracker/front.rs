@@ -9,8 +9,8 @@
 //! facing the camera, and that is kept unless the evidence clearly says
 //! otherwise. The same holds for a tracked person whose fit turned the
 //! wrong way through side-on: a fit with its back to the camera is refitted
-//! facing it every few frames, unless the person was seen walking forwards
-//! that way.
+//! facing it every few frames, unless the person is walking forwards that
+//! way.
 
 use std::f32::consts::PI;
 
@@ -40,18 +40,19 @@ fn wrap(a: f32) -> f32 {
 impl Searcher<'_> {
     /// The tracked fit `fit`, or its facing refit (see [`Self::prefer_front`])
     /// when it has its back to the camera, the last try is at least
-    /// [`super::TrackerParams::front_every`] frames old and the person was
-    /// not seen walking forwards with their back to the camera (the walk of
+    /// [`super::TrackerParams::front_every`] frames old and the person is
+    /// not walking forwards with their back to the camera (the walk of
     /// [`super::TrackerParams::walk_flip_distance`] over the memory's
-    /// window). A kept refit starts a new velocity.
+    /// window). A kept refit starts a new velocity. A walk does not excuse
+    /// the fit for longer: a fit that turned the wrong way once stayed so
+    /// for the rest of a recording (UTKinect s03_e02, 700 frames).
     pub fn face_camera(&mut self, mut fit: Candidate) -> Result<Candidate, Error> {
         let params = &self.engine.params;
         let every = params.front_every;
         if every == 0 || fit.status != TrackStatus::Tracked {
             return Ok(fit);
         }
-        if wrap(fit.full[HEADING]).abs() <= TURNED_AWAY {
-            fit.memory.away_walked = false;
+        if wrap(fit.full[HEADING]).abs() <= TURNED_AWAY || fit.memory.since_front < every {
             return Ok(fit);
         }
         let body = &self.engine.body;
@@ -59,9 +60,6 @@ impl Searcher<'_> {
         let up = body.base() * Vec3::Z;
         let limit = params.walk_flip_distance;
         if limit > 0.0 && walks_forwards(&fit.memory.walk, up, forward, limit) {
-            fit.memory.away_walked = true;
-        }
-        if fit.memory.away_walked || fit.memory.since_front < every {
             return Ok(fit);
         }
         fit.memory.since_front = 0;

@@ -10,7 +10,9 @@
 //! angles held, and the lengths move [`LENGTH_STEP`] of the way to what that
 //! search found when the frame then costs less. Averaged that way over many
 //! frames, one noisy frame moves them little; a frame that cannot tell
-//! (standing straight) finds no cheaper lengths and leaves them.
+//! (standing straight) finds no cheaper lengths and leaves them. After a
+//! start without a T-pose (an average adult's lengths) they are measured
+//! every frame for [`EAGER_FRAMES`] tracked frames.
 
 use super::layout::{singles, Full, ROOT, SCALES};
 use super::memory::Candidate;
@@ -34,6 +36,11 @@ const SCALE_RANGE: (f64, f64) = (0.7, 1.45);
 /// only the head's few nodes show.
 const MEASURED: [usize; 7] = [1, 2, 3, 4, 5, 6, 7];
 
+/// Tracked frames, after a start with an average adult's lengths, in which
+/// the lengths are measured every frame (no T-pose measured them; a short
+/// recording would otherwise end before they move).
+pub(super) const EAGER_FRAMES: usize = 30;
+
 /// Spread (metres) of the swarm's start around the root position.
 const ROOT_SPREAD: f64 = 0.02;
 
@@ -51,10 +58,12 @@ impl Searcher<'_> {
         if every == 0 || fit.status != TrackStatus::Tracked || !good || m.scales.is_none() {
             return Ok(fit);
         }
-        if m.since_lengths < every {
+        let eager = m.eager_lengths > 0;
+        if m.since_lengths < every && !eager {
             return Ok(fit);
         }
         fit.memory.since_lengths = 0;
+        fit.memory.eager_lengths = fit.memory.eager_lengths.saturating_sub(1);
         let size = fit.memory.size;
         let start = fit.full;
         let mut free = singles(ROOT..ROOT + 3);

@@ -41,12 +41,13 @@ pub(super) struct Memory {
     /// Frames since a tracked fit turned away was last refitted facing the
     /// camera (see `front.rs`).
     pub since_front: usize,
-    /// Whether the person was seen walking forwards with their back to the
-    /// camera since they last faced it: their back is then trusted.
-    pub away_walked: bool,
     /// Tracked frames since the lengths were last measured (see
     /// `lengths.rs`).
     pub since_lengths: usize,
+    /// Tracked frames left in which the lengths are measured every frame:
+    /// after a start with an average adult's lengths (no T-pose measured
+    /// them).
+    pub eager_lengths: usize,
 }
 
 impl Default for Memory {
@@ -63,8 +64,8 @@ impl Default for Memory {
             since_trusted: 0,
             walk: VecDeque::new(),
             since_front: 0,
-            away_walked: false,
             since_lengths: 0,
+            eager_lengths: 0,
         }
     }
 }
@@ -204,7 +205,6 @@ impl Memory {
             last_heading: None,
             lost: false,
             walk: VecDeque::new(),
-            away_walked: false,
             ..self.clone()
         }
     }

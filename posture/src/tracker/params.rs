@@ -16,6 +16,14 @@ pub struct TrackerParams {
     pub init_particles: usize,
     /// Iterations of the initial step.
     pub init_iterations: usize,
+    /// Particles of a fresh search's swarm (a second opinion on a poor fit,
+    /// a person found again): its root search and the trunk's first stage.
+    /// Smaller than the initial step's: a fresh search starts from a person
+    /// already measured, and it runs in the middle of a recording, where
+    /// its time is a frame's.
+    pub fresh_particles: usize,
+    /// Iterations of a fresh search's swarm.
+    pub fresh_iterations: usize,
     /// Particles per frame of the prediction step.
     pub particles: usize,
     /// Iterations per frame of the prediction step.
@@ -138,8 +146,8 @@ pub struct TrackerParams {
     /// kept unless clearly dearer (see the tracker's `front.rs`): the
     /// fitness sees front and back alike, and a local search that turned
     /// the wrong way through side-on tracks a mirrored body from then on.
-    /// A person seen walking forwards with their back to the camera keeps
-    /// it. 0 disables it.
+    /// A person walking forwards with their back to the camera keeps it
+    /// while the walk lasts. 0 disables it.
     pub front_every: usize,
     /// Every this many tracked frames, a good fit's body lengths are
     /// measured afresh with its angles held, and moved a quarter of the way
@@ -165,6 +173,8 @@ impl Default for TrackerParams {
             fitness: FitnessParams::default(),
             init_particles: 48,
             init_iterations: 80,
+            fresh_particles: 24,
+            fresh_iterations: 40,
             particles: 12,
             iterations: 12,
             limb_particles: 8,
@@ -287,6 +297,8 @@ impl TrackerParams {
         for (name, v) in [
             ("init_particles", self.init_particles),
             ("init_iterations", self.init_iterations),
+            ("fresh_particles", self.fresh_particles),
+            ("fresh_iterations", self.fresh_iterations),
             ("particles", self.particles),
             ("iterations", self.iterations),
             ("limb_particles", self.limb_particles),

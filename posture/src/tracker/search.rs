@@ -40,12 +40,18 @@ pub(super) enum Reach {
     /// As `Wide`, and the limbs' first pass with that swarm too (a
     /// standing start, whose limbs begin straight down).
     WideLimbs,
+    /// As `Wide`, with the fresh searches' swarm for the trunk's first pass
+    /// (see [`super::TrackerParams::fresh_particles`]).
+    Fresh,
 }
 
 /// Which swarm a search uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(super) enum Stage {
     Init,
+    /// A fresh search's root or first trunk stage: as `Init`, with the
+    /// fresh searches' swarm.
+    Fresh,
     Body,
     /// One limb (index into `LIMBS`).
     Limb(usize),
@@ -71,6 +77,7 @@ pub(super) struct Engine {
     pub params: CheckedTrackerParams,
     pub body: BodyModel,
     init_pso: Pso,
+    fresh_pso: Pso,
     track_pso: Pso,
     limb_pso: Pso,
     angle_lo: [f32; N_ANGLES],
@@ -84,6 +91,10 @@ impl Engine {
         let init_pso = PsoParams::default()
             .particles(params.init_particles)
             .iterations(params.init_iterations)
+            .build()?;
+        let fresh_pso = PsoParams::default()
+            .particles(params.fresh_particles)
+            .iterations(params.fresh_iterations)
             .build()?;
         let stall = |p: PsoParams| match params.stall_iterations {
             0 => p,
@@ -113,6 +124,7 @@ impl Engine {
             params,
             body,
             init_pso,
+            fresh_pso,
             track_pso,
             limb_pso,
             angle_lo,
@@ -264,7 +276,9 @@ impl Searcher<'_> {
             let (k, angle_spread) = (k * shrink, angle_spread * shrink);
             // Stage 1: root, trunk, head.
             let trunk = singles((ROOT..SCALES).chain(TRUNK_ANGLES));
-            let stage = if wide && pass == 0 {
+            let stage = if reach == Reach::Fresh && pass == 0 {
+                Stage::Fresh
+            } else if wide && pass == 0 {
                 Stage::Init
             } else {
                 Stage::Body
@@ -322,7 +336,9 @@ impl Searcher<'_> {
                 // heading its root search chose; turning the body about
                 // there only trades front for back, which the fitness
                 // cannot tell apart (a mirrored fit).
-                Slot::Heading if which == Stage::Init => (ci - FRESH_TURN, ci + FRESH_TURN),
+                Slot::Heading if matches!(which, Stage::Init | Stage::Fresh) => {
+                    (ci - FRESH_TURN, ci + FRESH_TURN)
+                }
                 Slot::Heading => (ci - std::f64::consts::PI, ci + std::f64::consts::PI),
                 Slot::Tilt | Slot::Scale => (-1.9, 1.9),
             }
@@ -388,6 +404,7 @@ impl Searcher<'_> {
         let e = self.engine;
         let pso = match which {
             Stage::Init | Stage::WideLimb(_) => &e.init_pso,
+            Stage::Fresh => &e.fresh_pso,
             Stage::Body => &e.track_pso,
             Stage::Limb(_) => &e.limb_pso,
         };

@@ -214,6 +214,20 @@ fn measured_lengths_move_towards_a_bent_body_and_leave_a_fitted_one() {
         };
         fit = search.measure_lengths(fit).expect("a search");
     }
+    // Not due (and not eager): left as it is; eager: measured, one less.
+    fit.memory.since_lengths = 0;
+    fit.memory.eager_lengths = 0;
+    let mut search = Searcher {
+        engine: &t.engine,
+        ev: &ev,
+        rng: &mut t.rng,
+    };
+    let same = search.measure_lengths(fit.clone()).expect("a search");
+    assert_eq!((same.full, same.evaluations), (fit.full, fit.evaluations));
+    fit.memory.eager_lengths = 2;
+    let measured = search.measure_lengths(fit.clone()).expect("a search");
+    assert!(measured.evaluations > fit.evaluations);
+    assert_eq!(measured.memory.eager_lengths, 1);
     let thigh = fit.memory.scales.expect("scales")[6];
     assert!(thigh > 1.04, "thigh scale {thigh}");
     assert!(fit.cost < first_cost, "{} against {first_cost}", fit.cost);
