@@ -25,6 +25,19 @@
 //! left and right, `center_torso` the midpoint of those two; `head` the centre
 //! of the head, [`HEAD_CENTRE_ABOVE_HEAD_BONE`] above the head bone's head
 //! along the head's up axis.
+//!
+//! # Dependencies
+//!
+//! - `posture`: the sequence vocabulary (joints, intrinsics, floor) and the
+//!   writer of the sequence folder.
+//! - `glam`: the f32 vectors and quaternions of bones, capsules and rays.
+//! - `rand`, `rand_pcg`: the noise's generator, a `Pcg64Mcg` seeded per
+//!   frame from [`RenderConfig::seed`], so any frame renders alone to the
+//!   same bytes.
+//! - `rand_distr`: the standard normal deviates of the axial depth noise
+//!   (`StandardNormal`, a ziggurat sampler), instead of a hand-written
+//!   transform.
+//! - `thiserror`: the error enum.
 
 mod body;
 mod bvh;

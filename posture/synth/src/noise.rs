@@ -1,6 +1,7 @@
 //! A depth sensor noise model, applied to a rendered (exact) depth buffer.
 
 use rand::Rng;
+use rand_distr::StandardNormal;
 
 use super::body::check_range;
 use crate::Error;
@@ -15,7 +16,9 @@ use crate::Error;
 /// - the random error, propagated from the disparity error `sigma_d`:
 ///   `sigma_z = (m / (f b)) z^2 sigma_d`, growing
 ///   quadratically to about 4 cm at 5 m; modelled here as axial Gaussian noise
-///   with `sigma(z) = a + b z^2` ([`NoiseModel::sigma_a`], [`NoiseModel::sigma_b`]);
+///   with `sigma(z) = a + b z^2` ([`NoiseModel::sigma_a`], [`NoiseModel::sigma_b`]),
+///   one standard normal deviate a pixel from `rand_distr::StandardNormal`
+///   drawn from the scene's seeded generator;
 /// - the depth resolution: disparity is quantised (1/8 pixel), so depth
 ///   steps grow as `c z^2`, 7 cm at 5 m; modelled by rounding inverse depth
 ///   `1/z` to multiples of `c` ([`NoiseModel::disparity_step`]).
@@ -146,7 +149,6 @@ impl NoiseModel {
     ) -> Vec<u16> {
         let height = z.len() / width.max(1);
         let mut out = vec![0u16; z.len()];
-        let mut normal = BoxMuller::default();
         for v in 0..height {
             for u in 0..width {
                 let i = v * width + u;
@@ -158,7 +160,7 @@ impl NoiseModel {
                 let bits: u32 = rng.random();
                 let edge_draw = (bits >> 16) as f32 / 65536.0;
                 let drop_draw = (bits & 0xFFFF) as f32 / 65536.0;
-                let gauss = normal.sample(rng);
+                let gauss: f32 = rng.sample(StandardNormal);
                 let left = (u > 0).then(|| z[i - 1]);
                 let right = (u + 1 < width).then(|| z[i + 1]);
                 let up = (v > 0).then(|| z[i - width]);
@@ -185,28 +187,6 @@ impl NoiseModel {
             }
         }
         out
-    }
-}
-
-/// Standard normal deviates by the Box–Muller transform (Box & Muller, "A
-/// note on the generation of random normal deviates", *Ann. Math. Stat.*
-/// 29:610, 1958), both of each pair used.
-#[derive(Debug, Default)]
-struct BoxMuller {
-    spare: Option<f32>,
-}
-
-impl BoxMuller {
-    fn sample(&mut self, rng: &mut impl Rng) -> f32 {
-        if let Some(x) = self.spare.take() {
-            return x;
-        }
-        let u1: f32 = 1.0 - rng.random::<f32>(); // (0, 1]
-        let u2: f32 = rng.random();
-        let r = (-2.0 * u1.ln()).sqrt();
-        let (s, c) = (std::f32::consts::TAU * u2).sin_cos();
-        self.spare = Some(r * s);
-        r * c
     }
 }
 
@@ -249,6 +229,47 @@ mod tests {
             (step - f64::from(q.disparity_step) * 9.0).abs() < 0.004,
             "{step}"
         );
+    }
+
+    /// The axial noise is Gaussian with `sigma(z) = a + b z^2` at every
+    /// depth: its standard deviation within 3 % of the model's, and the
+    /// share of readings within one and two deviations of the true depth
+    /// that of a normal distribution (68.3 % and 95.4 %; a uniform error of
+    /// the same spread would give 57.7 % and 100 %).
+    #[test]
+    fn axial_noise_is_gaussian_with_the_stated_sigma() {
+        let m = NoiseModel {
+            disparity_step: 0.0,
+            random_dropout: 0.0,
+            ..NoiseModel::kinect_v1()
+        };
+        for (seed, depth) in [(1u64, 1.0f32), (2, 3.0), (3, 5.0)] {
+            let z = vec![depth; 40_000];
+            let out = m.apply(&z, 200, 0.0001, &mut Pcg64Mcg::seed_from_u64(seed));
+            let err: Vec<f64> = out
+                .iter()
+                .map(|&u| f64::from(u) * 0.0001 - f64::from(depth))
+                .collect();
+            let n = err.len() as f64;
+            let mean = err.iter().sum::<f64>() / n;
+            let sd = (err.iter().map(|e| (e - mean).powi(2)).sum::<f64>() / n).sqrt();
+            let sigma = f64::from(m.sigma(depth));
+            assert!(mean.abs() < 0.05 * sigma, "z {depth}: mean {mean}");
+            assert!(
+                (sd / sigma - 1.0).abs() < 0.03,
+                "z {depth}: sd {sd} vs {sigma}"
+            );
+            let within = |k: f64| err.iter().filter(|e| e.abs() <= k * sigma).count() as f64 / n;
+            let (one, two) = (within(1.0), within(2.0));
+            assert!(
+                (one - 0.683).abs() < 0.015,
+                "z {depth}: {one} within 1 sigma"
+            );
+            assert!(
+                (two - 0.954).abs() < 0.008,
+                "z {depth}: {two} within 2 sigma"
+            );
+        }
     }
 
     #[test]
