@@ -1,8 +1,8 @@
 //! Fig. 8 of the paper: posture recognition results on a grid of postures.
 //! Each posture shows the person's points with the GNG-U2 graph (faint) and
-//! the fitted skeleton (green), and beside it the same points with the
-//! ground truth (red) where it is known, with the frame's MPJPE and what the
-//! tracker reported.
+//! the fitted skeleton (Okabe–Ito blue), and beside it the same points with
+//! the ground truth (vermillion) where it is known, with the frame's MPJPE
+//! and what the tracker reported.
 //!
 //! Every clip is tracked from its first frame with `PipelineParams::default()`
 //! (the rendered clips start with a T-pose for the initial step; the real
@@ -237,7 +237,7 @@ fn layout(shots: &[Shot]) -> Sheet {
     sheet.text(
         gap as i32,
         8,
-        "Posture recognition: points, GNG-U2 graph (faint) and fitted skeleton (green) | ground truth (red)",
+        "Posture recognition: points, GNG-U2 graph (faint) and fitted skeleton (blue) | ground truth (vermillion)",
         17.0,
         INK,
     );

@@ -21,6 +21,7 @@ use plotters::prelude::*;
 use posture::run::quantile;
 use posture::Accuracy;
 use posture::{Pipeline, PipelineParams};
+use posture_examples::draw::okabe_ito;
 use posture_examples::figures::{self, Clip, Rect, Sheet, INK};
 
 /// Particle counts swept (x axis).
@@ -278,11 +279,13 @@ fn curves(
         .axis_desc_style((figures::FONT_FAMILY, 14))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
+    // Okabe–Ito, apart for every common colour-vision deficiency
     let colours = [
-        RGBColor(30, 70, 200),
-        RGBColor(215, 95, 20),
-        RGBColor(30, 150, 60),
-    ];
+        okabe_ito::BLUE,
+        okabe_ito::VERMILLION,
+        okabe_ito::BLUISH_GREEN,
+    ]
+    .map(|[r, g, b]| RGBColor(r, g, b));
     for (k, (&it, &c)) in ITERATIONS.iter().zip(&colours).enumerate() {
         // nudge each curve sideways so that bars and markers do not hide
         // each other

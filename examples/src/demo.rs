@@ -10,6 +10,7 @@ use posture_synth::{rerender_sequence, Bvh, RenderConfig};
 
 use crate::cli::{CliError, RunOpts};
 use crate::draw::{self, Canvas};
+use crate::figures::{FITTED, TRUTH};
 
 /// The bundled clip: CMU subject 2, trial 1 (walk); see `examples/data/README.md`.
 pub const BUNDLED_CLIP: &str = include_str!("../data/cmu_002_01.bvh");
@@ -65,7 +66,7 @@ pub fn run(out: &Path, seed: u64) -> Result<(), CliError> {
             acc.add(res.skeleton.as_ref(), tr);
         }
         if picks.contains(&i) {
-            // depth | graph over points | skeleton (green) and truth (red)
+            // depth | graph over points | skeleton (blue) over truth (vermillion)
             let w = k.width;
             let h = k.height;
             let mut panel = Canvas::new(w * 3, h, [20, 20, 20]);
@@ -94,10 +95,10 @@ pub fn run(out: &Path, seed: u64) -> Result<(), CliError> {
             panel.blit(&g, w, 0);
             let mut s = Canvas::from_depth(&depth, &k);
             if let Some(tr) = truth.as_ref().and_then(|t| t.get(i)) {
-                draw::skeleton(&mut s, &k, |j: Joint| tr.get(j), [230, 60, 60]);
+                draw::skeleton(&mut s, &k, |j: Joint| tr.get(j), TRUTH);
             }
             if let Some(sk) = res.skeleton.as_ref() {
-                draw::skeleton(&mut s, &k, |j: Joint| Some(sk.get(j)), [40, 220, 90]);
+                draw::skeleton(&mut s, &k, |j: Joint| Some(sk.get(j)), FITTED);
             }
             panel.blit(&s, 2 * w, 0);
             panels.push(panel);
@@ -114,7 +115,7 @@ pub fn run(out: &Path, seed: u64) -> Result<(), CliError> {
             path: path.clone(),
             source,
         })?;
-        eprintln!("wrote {} (rows: frames {picks:?}; columns: depth, GNG graph, skeleton green / truth red)", path.display());
+        eprintln!("wrote {} (rows: frames {picks:?}; columns: depth, GNG graph, skeleton blue / truth vermillion)", path.display());
     }
     let median = posture::run::quantile(&ms, 0.5);
     let line = serde_json::json!({

@@ -17,6 +17,30 @@ pub struct Canvas {
 /// An RGB colour.
 pub type Rgb = [u8; 3];
 
+/// The colours of the Okabe–Ito palette (Okabe and Ito, "Color Universal
+/// Design", 2008), which readers with any of the common colour-vision
+/// deficiencies tell apart. Every picture the tool and the examples draw
+/// takes its distinguishing colours from here: the overlay's left and
+/// right, and the figures' fitted skeleton and ground truth.
+pub mod okabe_ito {
+    use super::Rgb;
+
+    /// Orange, `#E69F00`.
+    pub const ORANGE: Rgb = [0xE6, 0x9F, 0x00];
+    /// Sky blue, `#56B4E9`.
+    pub const SKY_BLUE: Rgb = [0x56, 0xB4, 0xE9];
+    /// Bluish green, `#009E73`.
+    pub const BLUISH_GREEN: Rgb = [0x00, 0x9E, 0x73];
+    /// Yellow, `#F0E442`.
+    pub const YELLOW: Rgb = [0xF0, 0xE4, 0x42];
+    /// Blue, `#0072B2`.
+    pub const BLUE: Rgb = [0x00, 0x72, 0xB2];
+    /// Vermillion, `#D55E00`.
+    pub const VERMILLION: Rgb = [0xD5, 0x5E, 0x00];
+    /// Reddish purple, `#CC79A7`.
+    pub const REDDISH_PURPLE: Rgb = [0xCC, 0x79, 0xA7];
+}
+
 impl Canvas {
     /// A canvas filled with `bg`.
     #[must_use]
@@ -213,5 +237,93 @@ pub fn skeleton(
         if let Some(p) = joint(j) {
             c.point3(k, p, 2.5, colour);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::okabe_ito::*;
+    use super::Rgb;
+    use crate::figures::{FITTED, TRUTH};
+
+    /// Linear-light RGB of an sRGB colour.
+    fn linear(c: Rgb) -> [f64; 3] {
+        c.map(|v| {
+            let v = f64::from(v) / 255.0;
+            if v <= 0.04045 {
+                v / 12.92
+            } else {
+                ((v + 0.055) / 1.055).powf(2.4)
+            }
+        })
+    }
+
+    /// Full protanopia, deuteranopia and tritanopia on linear RGB (Machado,
+    /// Oliveira and Fernandes, "A physiologically-based model for
+    /// simulation of color vision deficiency", 2009, severity 1).
+    const DEFICIENCIES: [(&str, [[f64; 3]; 3]); 3] = [
+        (
+            "protanopia",
+            [
+                [0.152286, 1.052583, -0.204868],
+                [0.114503, 0.786281, 0.099216],
+                [-0.003882, -0.048116, 1.051998],
+            ],
+        ),
+        (
+            "deuteranopia",
+            [
+                [0.367322, 0.860646, -0.227968],
+                [0.280085, 0.672501, 0.047413],
+                [-0.011820, 0.042940, 0.968881],
+            ],
+        ),
+        (
+            "tritanopia",
+            [
+                [1.255528, -0.076749, -0.178779],
+                [-0.078411, 0.930809, 0.147602],
+                [0.004733, 0.691367, 0.303900],
+            ],
+        ),
+    ];
+
+    /// The smallest distance (linear RGB, 0..1 a channel) between the two
+    /// colours as seen with each deficiency.
+    fn worst_separation(a: Rgb, b: Rgb) -> f64 {
+        let (a, b) = (linear(a), linear(b));
+        DEFICIENCIES
+            .iter()
+            .map(|(_, m)| {
+                let seen = |c: [f64; 3]| {
+                    m.map(|row| (row[0] * c[0] + row[1] * c[1] + row[2] * c[2]).clamp(0.0, 1.0))
+                };
+                let (sa, sb) = (seen(a), seen(b));
+                sa.iter()
+                    .zip(&sb)
+                    .map(|(x, y)| (x - y).powi(2))
+                    .sum::<f64>()
+                    .sqrt()
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    #[test]
+    fn pictures_tell_their_colours_apart_with_any_common_colour_deficiency() {
+        // the figures' former fit green and truth red, all but the same to
+        // a deuteranope: the measure must reject them
+        assert!(worst_separation([20, 150, 60], [215, 45, 45]) < 0.05);
+        let pairs = [
+            ("fit / truth", FITTED, TRUTH),
+            // the overlay's left, right and centre
+            ("blue / orange", BLUE, ORANGE),
+            ("blue / reddish purple", BLUE, REDDISH_PURPLE),
+            ("orange / reddish purple", ORANGE, REDDISH_PURPLE),
+        ];
+        for (what, a, b) in pairs {
+            let d = worst_separation(a, b);
+            assert!(d > 0.15, "{what}: {a:?} and {b:?} only {d:.3} apart");
+        }
+        assert_eq!((FITTED, TRUTH), (BLUE, VERMILLION));
     }
 }

@@ -11,14 +11,14 @@ use glam::Vec3;
 use posture::{DepthImage, Intrinsics, Joint};
 
 use super::outputs::FrameStatus;
-use crate::draw::{Canvas, Rgb, BONES};
+use crate::draw::{okabe_ito, Canvas, Rgb, BONES};
 
 /// Okabe–Ito blue: the person's left side.
-pub const LEFT: Rgb = [0, 114, 178];
+pub const LEFT: Rgb = okabe_ito::BLUE;
 /// Okabe–Ito orange: the person's right side.
-pub const RIGHT: Rgb = [230, 159, 0];
+pub const RIGHT: Rgb = okabe_ito::ORANGE;
 /// Okabe–Ito reddish purple: the trunk and head, and the border of a lost frame.
-pub const CENTRE: Rgb = [204, 121, 167];
+pub const CENTRE: Rgb = okabe_ito::REDDISH_PURPLE;
 
 /// The colour of a joint by the side of the body it is on.
 fn side_colour(j: Joint) -> Rgb {

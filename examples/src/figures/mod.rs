@@ -15,7 +15,7 @@ mod motion;
 mod panels;
 mod sheet;
 
-use crate::draw::Rgb;
+use crate::draw::{okabe_ito, Rgb};
 
 pub use data::{
     bundled_clip, cmu_clip, data_dir, frame_mpjpe, out_dir, urfd_fall01, walk_config, Clip,
@@ -28,10 +28,14 @@ pub use panels::{
 };
 pub use sheet::{register_font, save_and_report, text_width, Sheet, FONT_FAMILY};
 
-/// Colour of a fitted skeleton.
-pub const FITTED: Rgb = [20, 150, 60];
-/// Colour of a ground-truth skeleton.
-pub const TRUTH: Rgb = [215, 45, 45];
+/// Colour of a fitted skeleton: Okabe–Ito blue, the overlay's colour of
+/// the person's left (so that no picture tells fit from truth by red
+/// against green).
+pub const FITTED: Rgb = okabe_ito::BLUE;
+/// Colour of a ground-truth skeleton: Okabe–Ito vermillion, apart from the
+/// fit's blue for every common colour-vision deficiency and from the
+/// overlay's orange.
+pub const TRUTH: Rgb = okabe_ito::VERMILLION;
 /// Colour of GNG edges.
 pub const EDGE: Rgb = [60, 100, 210];
 /// Colour of GNG nodes.
