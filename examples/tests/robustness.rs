@@ -179,6 +179,14 @@ fn an_unreadable_frame_is_skipped_and_listed() {
     assert_eq!(labels.lines().count(), 1 + 23);
     let joints = fs::read_to_string(out.join("joints.csv")).unwrap();
     assert!(!joints.lines().any(|l| l.starts_with("12,")));
+    // frames.csv keeps a row for it, flagged, with no cost or confidence
+    let frames = fs::read_to_string(out.join("frames.csv")).unwrap();
+    let row12: Vec<&str> = frames.lines().filter(|l| l.starts_with("12,")).collect();
+    assert_eq!(row12.len(), 1, "{frames}");
+    assert!(row12[0].ends_with(",skipped,,"), "{}", row12[0]);
+    let run: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(out.join("run.json")).unwrap()).unwrap();
+    assert_eq!(run["frames"]["skipped"], serde_json::json!(1), "{run}");
 }
 
 #[test]
