@@ -108,5 +108,11 @@ fn a_batch_is_checked_whole_before_any_work() {
         "the same frames, the same scores"
     );
     assert_eq!(lines[2]["total"]["mpjpe_cm_mean"], lines[0]["mpjpe_cm"]);
+    // frame times as `track` gives them: the median and the 95th percentile
+    for l in &lines[..2] {
+        let median = l["ms_per_frame_median"].as_f64().expect("median");
+        let p95 = l["ms_per_frame_p95"].as_f64().expect("p95");
+        assert!(median > 0.0 && p95 >= median, "{l}");
+    }
     fs::remove_dir_all(&base).unwrap();
 }

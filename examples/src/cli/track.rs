@@ -87,6 +87,19 @@ fn run_fields(end: &RunEnd) -> serde_json::Value {
     })
 }
 
+/// The time fields of `track`'s and `evaluate`'s JSON lines: the median
+/// and the 95th percentile of the wall-clock time each frame took through
+/// the pipeline (reading its file excluded), milliseconds; 0 without
+/// frames. The median is the
+/// typical frame; the 95th percentile shows the slow ones (the initial
+/// step, recovery searches after a lost fit).
+fn time_fields(frame_ms: &[f64]) -> serde_json::Value {
+    serde_json::json!({
+        "ms_per_frame_median": round3(quantile(frame_ms, 0.5)),
+        "ms_per_frame_p95": round3(quantile(frame_ms, 0.95)),
+    })
+}
+
 pub(crate) fn extend(line: &mut serde_json::Value, extra: serde_json::Value) {
     if let (Some(obj), serde_json::Value::Object(extra)) = (line.as_object_mut(), extra) {
         obj.extend(extra);
@@ -153,10 +166,9 @@ pub(crate) fn track_line(rec: &Record, end: &RunEnd) -> serde_json::Value {
         "frames": rec.labels.len(),
         "tracked_frames": rec.tracked,
         "lost_frames": rec.lost,
-        "ms_per_frame_median": round3(quantile(&rec.frame_ms, 0.5)),
-        "ms_per_frame_p95": round3(quantile(&rec.frame_ms, 0.95)),
         "falls": fall_onsets(&rec.falls),
     });
+    extend(&mut line, time_fields(&rec.frame_ms));
     extend(&mut line, run_fields(end));
     line
 }
@@ -178,7 +190,7 @@ pub fn evaluation_json(
         &acc,
         &labels,
         &tracked.falls,
-        tracked.ms_quantile(0.5),
+        &tracked.frame_ms,
     ))
 }
 
@@ -187,7 +199,7 @@ pub(crate) fn scores_json(
     acc: &Accuracy,
     labels: &[Option<Label>],
     falls: &[FallEvent],
-    ms_median: f64,
+    frame_ms: &[f64],
 ) -> serde_json::Value {
     let per_joint: serde_json::Map<String, serde_json::Value> = acc
         .per_joint()
@@ -206,9 +218,9 @@ pub(crate) fn scores_json(
         "mpjpe_cm": acc.mpjpe().map(|v| round3(v * 100.0)),
         "pck10": acc.pck().map(round3),
         "per_joint_cm": per_joint,
-        "ms_per_frame_median": round3(ms_median),
         "falls": fall_onsets(falls),
     });
+    extend(&mut line, time_fields(frame_ms));
     if let Some(cond) = condition_fields(seq, labels, falls) {
         extend(&mut line, cond);
     }
@@ -297,14 +309,24 @@ pub(crate) fn open_with_truth(input: &std::path::Path) -> Result<Sequence, CliEr
 /// The JSON line of one evaluated sequence.
 pub(crate) fn evaluate_line(seq: &Sequence, rec: &Record, end: &RunEnd) -> serde_json::Value {
     let acc = rec.accuracy.clone().unwrap_or_default();
-    let mut line = scores_json(
-        seq,
-        &acc,
-        &rec.labels,
-        &rec.falls,
-        quantile(&rec.frame_ms, 0.5),
-    );
+    let mut line = scores_json(seq, &acc, &rec.labels, &rec.falls, &rec.frame_ms);
     extend(&mut line, serde_json::json!({ "lost_frames": rec.lost }));
     extend(&mut line, run_fields(end));
     line
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn time_fields_are_the_median_and_the_95th_percentile() {
+        // 1..=100 ms in shuffled order: nearest-rank quantiles 51 and 95
+        let ms: Vec<f64> = (0..100).map(|i| f64::from((i * 37) % 100 + 1)).collect();
+        let t = time_fields(&ms);
+        assert_eq!(t["ms_per_frame_median"], 51.0);
+        assert_eq!(t["ms_per_frame_p95"], 95.0);
+        let none = time_fields(&[]);
+        assert_eq!(none["ms_per_frame_p95"], 0.0);
+    }
 }
