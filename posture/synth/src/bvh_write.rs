@@ -12,8 +12,11 @@
 //! person facing +Z in the rest pose (a T-pose with the measured lengths).
 //!
 //! Each bone's length is the median over the frames of the distance
-//! between its two joints (the tracker's lengths are fixed once measured,
-//! so the median is that length). The rotations are found per frame: the
+//! between its two joints. A BVH holds one length per bone, and the
+//! tracker refines the body's lengths while it tracks (by millimetres,
+//! every few tracked frames), so a frame whose lengths differ from the
+//! median is read back with its joints moved by up to the sum of those
+//! differences; the bones' directions are kept. The rotations are found per frame: the
 //! pelvis and the chest from their left-right line and the spine (two
 //! directions make a whole rotation), every other bone by the least
 //! rotation from where its parent carries it to where its joint is (so
@@ -22,8 +25,8 @@
 //! from the wrist to the hand's tip) is the skeleton's hand joint; the head
 //! bone is placed so that the reader's head centre (its
 //! `HEAD_CENTRE_ABOVE_HEAD_BONE` along the head's up axis, taken from frame
-//! 0) is the skeleton's head. Read back, the joints are those written (to
-//! the file's six decimals).
+//! 0) is the skeleton's head. Read back, skeletons whose lengths are the
+//! medians give the joints written (to the file's six decimals).
 
 use std::fmt::Write as _;
 
