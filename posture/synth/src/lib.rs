@@ -67,7 +67,7 @@ pub use joints_motion::{JointMotion, JointsFormat, MSR_ACTION3D_FPS, UTKINECT_ID
 pub use mapping::{HEAD_CENTRE_ABOVE_HEAD_BONE, PALM_ALONG_HAND};
 pub use noise::NoiseModel;
 pub use placement::CameraPlacement;
-pub use scene::{RenderedFrame, SyntheticScene};
+pub use scene::{RenderedFrame, SyntheticScene, BELOW_FLOOR_SHARE};
 
 use posture::{SequenceMeta, SequenceWriter};
 
