@@ -2,6 +2,8 @@
 //! 20; the table is `docs/robustness.md`): each test runs the binary as a
 //! user would and checks the exit code, the message and what is on disk.
 
+mod common;
+
 use std::ffi::OsStr;
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -55,21 +57,8 @@ fn rendered() -> &'static Path {
 /// A fresh copy of the rendered sequence.
 fn sequence(name: &str) -> PathBuf {
     let dir = temp(name).join("seq");
-    copy_dir(rendered(), &dir);
+    common::copy_dir(rendered(), &dir);
     dir
-}
-
-fn copy_dir(from: &Path, to: &Path) {
-    fs::create_dir_all(to).unwrap();
-    for e in fs::read_dir(from).unwrap() {
-        let e = e.unwrap();
-        let dest = to.join(e.file_name());
-        if e.file_type().unwrap().is_dir() {
-            copy_dir(&e.path(), &dest);
-        } else {
-            fs::copy(e.path(), dest).unwrap();
-        }
-    }
 }
 
 /// `posture <command> <input> --out <out> <fixed...> <extra...>`.
@@ -255,7 +244,7 @@ fn a_path_that_is_not_utf8_is_a_path_like_any_other() {
     use std::os::unix::ffi::OsStrExt;
     let base = temp("non-utf8");
     let seq = base.join(OsStr::from_bytes(b"seq-\xff"));
-    copy_dir(rendered(), &seq);
+    common::copy_dir(rendered(), &seq);
     let out = base.join(OsStr::from_bytes(b"out-\xfe"));
     let o = track(&seq, &out, &[]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));

@@ -495,10 +495,12 @@ fn a_first_frame_without_a_t_pose_is_fitted_standing() {
         "side view: shoulders {across:?}, error {} m",
         frame_error(&out, &g.joints)
     );
-    // measured 10-14 cm (an average adult's proportions, not the CMU
-    // subject's); the side-on T-pose fit of the T-pose-only initial step is
-    // 34 cm at seed 1
-    assert!(worst < 0.18, "worst first-frame error {worst} m");
+    // measured 10-14 cm with the renderer's Box-Muller noise and 10.5-18.4
+    // cm (seed 2 the worst) with rand_distr's (an average adult's
+    // proportions, not the CMU subject's, in one frame); what this guards is
+    // the gap to the side-on T-pose fit of the T-pose-only initial step, 34
+    // cm at seed 1
+    assert!(worst < 0.22, "worst first-frame error {worst} m");
 }
 
 #[test]
