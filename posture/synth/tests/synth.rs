@@ -496,7 +496,10 @@ fn render_sequence_writes_a_readable_folder() {
     let seq = Sequence::open(&dir).unwrap();
     assert_eq!(seq.frame_count(), summary.frames);
     assert_eq!(summary.tpose_frames, 30.min(summary.frames));
-    assert!((seq.meta().fps.unwrap() - 30.0).abs() < 0.01);
+    // the clip's rate over the frame step: 30 fps for 007_12 (60 Hz, every
+    // second frame), 15 for the bundled example when the data is absent
+    let fps = 1.0 / (bvh.frame_time() * cfg.frame_step as f64);
+    assert!((seq.meta().fps.unwrap() - fps).abs() < 0.01);
     let floor = seq.meta().floor_plane().unwrap().unwrap();
     assert!((floor.height(Vec3::ZERO) - 1.0).abs() < 1e-3);
     assert!(seq.background().is_some());
