@@ -89,7 +89,7 @@ pub fn render(case: &Case, data: &Path, dir: &Path) -> Result<Rendered, Box<dyn 
             let text = BvhText::parse(&std::fs::read_to_string(&path)?)?;
             let bvh = Bvh::load(&path)?;
             let cfg = render_config(case, 1);
-            // The floor is the lowest the body reaches: raise the falling
+            // The floor is about the lowest the body reaches: raise the falling
             // body (in proportion to its angle) until it no longer pushes the
             // floor under the standing feet; a few rounds, since the lowest
             // part may change (the toes during a forward fall).

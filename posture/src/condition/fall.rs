@@ -59,7 +59,8 @@ pub struct Observation {
 /// at [`FallParams::skeleton_backing_speed`]: a tracker that jumps from a
 /// wrong fit to a right one moves the head faster than the person moved. A skeleton is used only when it
 /// is plausible (finite, a sane stature, inside the height range, and near
-/// the cloud's top when there is one). When both sources are lost for
+/// the cloud's top when there is one), and its fall is confirmed only when
+/// the cloud, where there is one, is on the floor too. When both sources are lost for
 /// [`FallParams::lost_time_s`] during a fall in progress, the event is
 /// raised as [`FallConfirmation::Lost`]: the person vanished mid-fall (behind
 /// furniture, out of the field of view). [`FallDetector::finish`] reports a
@@ -209,6 +210,11 @@ impl FallDetector {
                 None
             }
         };
+        // A skeleton that says the body is on the floor while the cloud,
+        // in view, says it is not is a wrong fit of a deep bend or squat
+        // (CMU 02_06's scoop from a high camera): the cloud's heights are
+        // measured, the skeleton's fitted.
+        let skeleton_event = skeleton_event.filter(|_| cloud.is_none_or(|c| c.low));
         let event = skeleton_event.or(cloud_event);
         if event.is_some() {
             self.skeleton.reset_after_event(frame, &self.frames);

@@ -39,7 +39,8 @@ pub struct RenderConfig {
     /// (the root jumps more than [`DETACHED_FIRST_FRAME_JUMP`] metres, as in
     /// the re-exports that store a T-pose as frame 0) is skipped when this is 0.
     pub start_frame: usize,
-    /// Render the floor (the plane under the lowest point the body reaches).
+    /// Render the floor (the plane the body reaches down to in all but a
+    /// tenth of the frames, see [`crate::BELOW_FLOOR_SHARE`]).
     pub floor: bool,
     /// Render a wall this many metres behind the subject's start position,
     /// facing the camera.

@@ -361,3 +361,50 @@ fn a_recording_that_ends_as_a_fast_bend_slows_reports_nothing() {
     );
     assert_eq!(d.finish(), None);
 }
+
+#[test]
+fn a_skeleton_on_the_floor_above_a_crouching_cloud_raises_nothing() {
+    // A deep squat, fast, as the cloud shows it; the skeleton fitted to it
+    // squats 12 cm lower, its hips on the floor (a wrong fit of a scoop
+    // from a high camera). Alone, that skeleton is a fall; beside a cloud
+    // that stays off the floor it is not.
+    let squat = |hip: f32| Pose {
+        hip,
+        torso: 20.0,
+        thigh: [100.0, 100.0],
+        knee: [140.0, 140.0],
+    };
+    let crouch = squat(0.32);
+    let scene = Scene::default();
+    let cloud_poses = motion(&STANDING, &crouch, 1.0, 0.6, 2.0, Profile::Accelerating);
+    let fit_poses = motion(
+        &STANDING,
+        &squat(0.15),
+        1.0,
+        0.6,
+        2.0,
+        Profile::Accelerating,
+    );
+    let mut alone = FallDetector::new(FallParams::default()).unwrap();
+    let mut beside = FallDetector::new(FallParams::default()).unwrap();
+    let (mut raised_alone, mut raised_beside) = (0, 0);
+    for (i, (c, f)) in cloud_poses.iter().zip(&fit_poses).enumerate() {
+        let fit = scene.observe(f);
+        let seen = scene.observe(c);
+        let mut obs = fit;
+        obs.cloud = seen.cloud;
+        if alone
+            .update(i, &Observation { cloud: None, ..fit })
+            .is_some()
+        {
+            raised_alone += 1;
+        }
+        if beside.update(i, &obs).is_some() {
+            raised_beside += 1;
+        }
+    }
+    raised_alone += usize::from(alone.finish().is_some());
+    raised_beside += usize::from(beside.finish().is_some());
+    assert_eq!(raised_alone, 1, "the skeleton alone is a fall");
+    assert_eq!(raised_beside, 0, "beside the crouching cloud it is not");
+}
