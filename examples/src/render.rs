@@ -94,7 +94,8 @@ pub struct RenderArgs {
     #[arg(long, value_parser = positive(MAX_STEP))]
     pub step: Option<usize>,
     /// Recorded skeletons only: the camera where the recording's sensor was,
-    /// looking the same way, moved this many metres back along its axis
+    /// looking the same way but level (a tilted recording is levelled),
+    /// moved this many metres back along its axis
     /// (0 to 10), instead of the placement options (--distance, --yaw, ...).
     #[arg(long, value_name = "METRES_BACK")]
     pub sensor_camera: Option<f64>,

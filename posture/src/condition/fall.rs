@@ -213,7 +213,8 @@ impl FallDetector {
         // A skeleton that says the body is on the floor while the cloud,
         // in view, says it is not is a wrong fit of a deep bend or squat
         // (CMU 02_06's scoop from a high camera): the cloud's heights are
-        // measured, the skeleton's fitted.
+        // measured, the skeleton's fitted. The skeleton's fall is then
+        // dropped, not held back: the cloud's own track raises a real one.
         let skeleton_event = skeleton_event.filter(|_| cloud.is_none_or(|c| c.low));
         let event = skeleton_event.or(cloud_event);
         if event.is_some() {

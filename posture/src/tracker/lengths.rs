@@ -29,15 +29,15 @@ pub(super) const LENGTH_STEP: f32 = 0.25;
 const SEARCH_REACH: f64 = 0.15;
 
 /// The length scales the measurement keeps within, against the average
-/// adult of the person's height (or the initial step's measure).
+/// adult of the person's height (the scales are always against it).
 const SCALE_RANGE: (f64, f64) = (0.7, 1.45);
 
 /// The length slots measured while tracking: all but the head's (l1), which
 /// only the head's few nodes show.
 const MEASURED: [usize; 7] = [1, 2, 3, 4, 5, 6, 7];
 
-/// Tracked frames, after a start with an average adult's lengths, in which
-/// the lengths are measured every frame (no T-pose measured them; a short
+/// Measurements, after a start with an average adult's lengths, made every
+/// frame rather than every `length_every` (no T-pose measured them; a short
 /// recording would otherwise end before they move).
 pub(super) const EAGER_FRAMES: usize = 30;
 
@@ -88,6 +88,8 @@ impl Searcher<'_> {
                 }
             })
             .collect();
+        // A body stage: its weak motion prior (the spreads above) also pulls
+        // the lengths towards their values, on top of the quarter step.
         let found = self.run(&size, &start, &free, lo_hi, Some(&spread), Stage::Body)?;
         let mut evaluations = fit.evaluations + found.evaluations;
         let stepped = step_towards(&start, &found.best);

@@ -41,12 +41,12 @@ pub(super) struct Memory {
     /// Frames since a tracked fit turned away was last refitted facing the
     /// camera (see `front.rs`).
     pub since_front: usize,
-    /// Tracked frames since the lengths were last measured (see
-    /// `lengths.rs`).
+    /// Frames since the lengths were last measured (see `lengths.rs`).
     pub since_lengths: usize,
-    /// Tracked frames left in which the lengths are measured every frame:
-    /// after a start with an average adult's lengths (no T-pose measured
-    /// them).
+    /// Measurements left that are made every frame rather than every
+    /// [`super::TrackerParams::length_every`]: after a start with an average
+    /// adult's lengths (no T-pose measured them). Counts down on the frames
+    /// measured (good tracked fits).
     pub eager_lengths: usize,
 }
 

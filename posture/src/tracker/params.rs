@@ -17,10 +17,11 @@ pub struct TrackerParams {
     /// Iterations of the initial step.
     pub init_iterations: usize,
     /// Particles of a fresh search's swarm (a second opinion on a poor fit,
-    /// a person found again): its root search and the trunk's first stage.
-    /// Smaller than the initial step's: a fresh search starts from a person
-    /// already measured, and it runs in the middle of a recording, where
-    /// its time is a frame's.
+    /// a person found again, the turn-about of a person walking backwards):
+    /// its root search and the trunk's first stage. Smaller than the
+    /// initial step's: a fresh search starts from a person already
+    /// measured, and it runs in the middle of a recording, where its time
+    /// is a frame's (see `benches/BENCHMARKS.md`, suite of session 14).
     pub fresh_particles: usize,
     /// Iterations of a fresh search's swarm.
     pub fresh_iterations: usize,
@@ -149,7 +150,7 @@ pub struct TrackerParams {
     /// A person walking forwards with their back to the camera keeps it
     /// while the walk lasts. 0 disables it.
     pub front_every: usize,
-    /// Every this many tracked frames, a good fit's body lengths are
+    /// Every this many frames, a good tracked fit's body lengths are
     /// measured afresh with its angles held, and moved a quarter of the way
     /// to that measurement when the frame then costs less (see the
     /// tracker's `lengths.rs`): the hip and shoulder joints, and the split
@@ -431,7 +432,9 @@ mod tests {
         // Zero is fine where it switches something off.
         let off = TrackerParams {
             polish_rounds: 0,
-            walk_flip_distance: 0.6,
+            walk_flip_distance: 0.0,
+            front_every: 0,
+            length_every: 0,
             motion_prior: 0.0,
             ..d()
         };

@@ -357,7 +357,8 @@ impl Searcher<'_> {
 
     /// The motion prior of a stage `which` that starts at `centre` with the
     /// spreads `spread`, if it has one: the root searches of the initial
-    /// step and of the fresh searches (`Stage::Init`) have no prediction;
+    /// step and of the fresh searches (`Stage::Init`, `Stage::Fresh`) have
+    /// no prediction;
     /// their later stages, searched wider, have a weaker prior.
     fn prior(&self, which: Stage, centre: &[f64], spread: Option<&[f64]>) -> Option<MotionPrior> {
         let weight = self.engine.params.motion_prior;

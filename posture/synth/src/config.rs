@@ -20,7 +20,9 @@ pub struct RenderConfig {
     pub camera: CameraPlacement,
     /// For a recorded joint motion (Kinect skeletons, in the sensor's own
     /// coordinates): `Some(back)` puts the camera where the recording's
-    /// sensor was, looking the same way, moved `back` metres backwards along
+    /// sensor was, looking the same way but level (a tilted sensor's
+    /// skeletons are levelled first, see `level.rs`), moved `back` metres
+    /// backwards along
     /// its optical axis (0 to 10; a wider view of a person who comes close),
     /// and ignores [`RenderConfig::camera`]. A BVH has no sensor; set for
     /// one, it is an error.
