@@ -261,3 +261,44 @@ fn measured_lengths_move_towards_a_bent_body_and_leave_a_fitted_one() {
         );
     }
 }
+
+#[test]
+fn a_tracked_fit_with_its_back_to_the_camera_is_refitted_facing_it_when_due() {
+    // Evidence of a person facing the camera (heading 0), and a tracked
+    // fit of the same person turned about (heading pi, left for right).
+    let mut params = TrackerParams::default();
+    params.fitness.form = crate::fitness::FitnessForm::Axis;
+    let mut t = Tracker::new(params, Vec3::NEG_Y).expect("valid settings");
+    let (q, root) = pose();
+    let root = [root[0], root[1], root[2], 0.0, 0.0, 0.0];
+    t.set_pose(&q, &root).expect("finite pose");
+    let ev = evidence_of(&t, &q, &root);
+    let mut turned = full_of(&t, &q, &root);
+    super::layout::swap_arms(&mut turned);
+    super::layout::swap_legs(&mut turned);
+    turned[super::layout::HEADING] = std::f32::consts::PI;
+    let memory = t.memory.clone();
+    let mut search = Searcher {
+        engine: &t.engine,
+        ev: &ev,
+        rng: &mut t.rng,
+    };
+    let cost = search.fitness_of(&memory.size, &turned);
+    let fit = memory.candidate(turned, cost, TrackStatus::Tracked, 0);
+    // Not due yet: left as it is.
+    let mut early = fit.clone();
+    early.memory.since_front = 0;
+    let kept = search.face_camera(early.clone()).expect("a search");
+    assert_eq!(
+        (kept.full, kept.evaluations),
+        (early.full, early.evaluations)
+    );
+    // Due: refitted facing the camera, and the schedule starts again.
+    let mut due = fit;
+    due.memory.since_front = usize::MAX;
+    let kept = search.face_camera(due).expect("a search");
+    let heading = kept.full[super::layout::HEADING];
+    assert!(heading.cos() > 0.0, "still turned away: heading {heading}");
+    assert_eq!(kept.memory.since_front, 0);
+    assert!(kept.cost <= cost * 1.15, "{} against {cost}", kept.cost);
+}
