@@ -4,7 +4,7 @@
 use super::fall_types::{
     CheckedFallParams, FallConfirmation, FallEvent, FallParams, FallSource, FrameCounts,
 };
-use super::track::{Sample, Track};
+use super::track::{Gate, Sample, Track};
 use super::CloudSummary;
 use crate::{Error, Label, Plane, Skeleton};
 
@@ -192,7 +192,7 @@ impl FallDetector {
         self.last_observed = Some(frame);
         // The cloud first: its speed backs the skeleton's descents.
         let cloud_event = match cloud {
-            Some(s) => self.cloud.push(s, &self.params, &self.frames, true),
+            Some(s) => self.cloud.push(s, &self.params, &self.frames, Gate::OPEN),
             None => {
                 self.cloud.expire(frame, &self.frames);
                 None
@@ -203,19 +203,22 @@ impl FallDetector {
                 .cloud
                 .peak_speed_since(frame.saturating_sub(self.frames.velocity_window))
                 .is_none_or(|v| v >= self.params.skeleton_backing_speed);
+        // A skeleton that says the body is on the floor while the cloud,
+        // in view, says it is not is a wrong fit of a deep bend or squat
+        // (CMU 02_06's scoop from a high camera): the cloud's heights are
+        // measured, the skeleton's fitted. The skeleton's fall is then held
+        // back until the cloud is low too.
+        let gate = Gate {
+            may_start: backed,
+            may_confirm: cloud.is_none() || self.cloud.low_at(frame),
+        };
         let skeleton_event = match skeleton {
-            Some(s) => self.skeleton.push(s, &self.params, &self.frames, backed),
+            Some(s) => self.skeleton.push(s, &self.params, &self.frames, gate),
             None => {
                 self.skeleton.expire(frame, &self.frames);
                 None
             }
         };
-        // A skeleton that says the body is on the floor while the cloud,
-        // in view, says it is not is a wrong fit of a deep bend or squat
-        // (CMU 02_06's scoop from a high camera): the cloud's heights are
-        // measured, the skeleton's fitted. The skeleton's fall is then
-        // dropped, not held back: the cloud's own track raises a real one.
-        let skeleton_event = skeleton_event.filter(|_| cloud.is_none_or(|c| c.low));
         let event = skeleton_event.or(cloud_event);
         if event.is_some() {
             self.skeleton.reset_after_event(frame, &self.frames);
@@ -253,9 +256,18 @@ impl FallDetector {
     /// at the last frame given, if the body is on the floor already or still
     /// coming down at half [`FallParams::fall_speed`] or more (a descent
     /// slowing down above the floor is the end of a bend as likely as a fall
-    /// cut short). The detector then starts afresh.
+    /// cut short). The skeleton's fall in progress counts only when the
+    /// cloud, if it was seen in the last frame, is coming down fast or is low
+    /// too. The detector then starts afresh.
     pub fn finish(&mut self) -> Option<FallEvent> {
         let frame = self.last_frame?;
+        // As for a confirmation, the cloud in view must agree with the
+        // skeleton: a fit that collapses in the last frames of a bend looks
+        // like a fall cut short (MSR Action3D's pick-up, a20_s02), while the
+        // cloud of a real one comes down too.
+        if self.cloud.seen_at(frame) && !self.cloud.active() && !self.cloud.low_at(frame) {
+            self.skeleton = Track::new(FallSource::Skeleton);
+        }
         let event = self.earliest_pending(frame, FallConfirmation::EndOfStream);
         self.forget();
         event

@@ -41,6 +41,24 @@ enum Phase {
     },
 }
 
+/// What another source allows a [`Track`] to do with one sample.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Gate {
+    /// A new descent may start.
+    pub may_start: bool,
+    /// A fall on the floor may be confirmed; when not, it is held (still on
+    /// the floor, its time running) until a later sample may.
+    pub may_confirm: bool,
+}
+
+impl Gate {
+    /// Nothing vetoed.
+    pub const OPEN: Gate = Gate {
+        may_start: true,
+        may_confirm: true,
+    };
+}
+
 /// The state machine of one source.
 #[derive(Debug, Clone)]
 pub(crate) struct Track {
@@ -73,6 +91,18 @@ impl Track {
             .filter(|s| s.frame >= since)
             .filter_map(|s| s.speed)
             .reduce(f32::max)
+    }
+
+    /// Whether the source's last sample is from `frame` and says the body
+    /// is low (two of its last three samples low, as the floor phase reads
+    /// it).
+    pub fn low_at(&self, frame: usize) -> bool {
+        self.samples.back().is_some_and(|s| s.frame == frame) && self.robust_low()
+    }
+
+    /// Whether the source's last sample is from `frame`.
+    pub fn seen_at(&self, frame: usize) -> bool {
+        self.samples.back().is_some_and(|s| s.frame == frame)
     }
 
     /// Whether a fall is in progress (a fast descent seen, not yet confirmed
@@ -159,14 +189,14 @@ impl Track {
     }
 
     /// Feeds one sample (frames strictly increasing); returns an event when a
-    /// fall is confirmed on the floor. A new descent starts only when
-    /// `may_start` (another source can veto it).
+    /// fall is confirmed on the floor. Another source can veto a new descent
+    /// or hold back a confirmation (`gate`).
     pub fn push(
         &mut self,
         s: Sample,
         p: &FallParams,
         n: &FrameCounts,
-        may_start: bool,
+        gate: Gate,
     ) -> Option<FallEvent> {
         if self
             .samples
@@ -197,7 +227,7 @@ impl Track {
             }
         }
         if let Phase::Idle = self.phase {
-            if may_start && self.armed && speed.is_some_and(|v| v >= p.fall_speed) {
+            if gate.may_start && self.armed && speed.is_some_and(|v| v >= p.fall_speed) {
                 let (onset, onset_top) = self.find_onset(s.frame, n, p.onset_tolerance);
                 self.phase = Phase::Descending {
                     onset,
@@ -252,7 +282,7 @@ impl Track {
                 let rising = speed.is_some_and(|v| -v > p.rise_speed);
                 let still = if rising { still } else { still + dt };
                 let drop = drop.max(onset_top - top);
-                if still >= n.confirm {
+                if still >= n.confirm && gate.may_confirm {
                     let event = FallEvent {
                         onset_frame: onset,
                         confirm_frame: s.frame,
@@ -456,7 +486,7 @@ mod tests {
                 },
                 &p,
                 &n,
-                true,
+                Gate::OPEN,
             ) {
                 events.push(e.confirm_frame);
             }

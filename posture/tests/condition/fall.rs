@@ -408,3 +408,99 @@ fn a_skeleton_on_the_floor_above_a_crouching_cloud_raises_nothing() {
     assert_eq!(raised_alone, 1, "the skeleton alone is a fall");
     assert_eq!(raised_beside, 0, "beside the crouching cloud it is not");
 }
+
+#[test]
+fn a_skeleton_fall_cut_short_beside_a_bending_cloud_is_not_reported_at_the_end() {
+    // The recording ends 0.5 s into what the skeleton shows as a fall (a fit
+    // that collapses as the person bends, MSR Action3D's pick-up), while
+    // the cloud shows a bend: coming down fast enough to back the
+    // skeleton's descent, not fast enough for a fall of its own, and well
+    // off the floor. Alone, that skeleton is a fall cut short; beside that
+    // cloud it is not.
+    let scene = Scene::default();
+    let bend_s = 0.75;
+    let cloud_poses = motion(&STANDING, &STOOP, 1.0, bend_s, 0.0, Profile::Smooth);
+    let fit_poses = motion(&STANDING, &PRONE, 1.0, 0.7, 0.0, Profile::Accelerating);
+    let cut = 30 + 15;
+    let mut alone = FallDetector::new(FallParams::default()).unwrap();
+    let mut beside = FallDetector::new(FallParams::default()).unwrap();
+    let mut cloud_only = FallDetector::new(FallParams::default()).unwrap();
+    let mut cloud_started = false;
+    for i in 0..cut {
+        let fit = scene.observe(&fit_poses[i]);
+        let seen = scene.observe(&cloud_poses[i.min(cloud_poses.len() - 1)]);
+        assert!(alone
+            .update(i, &Observation { cloud: None, ..fit })
+            .is_none());
+        let both = Observation {
+            cloud: seen.cloud,
+            ..fit
+        };
+        assert!(beside.update(i, &both).is_none(), "frame {i}");
+        let cloud = Observation {
+            skeleton: None,
+            ..seen
+        };
+        assert!(cloud_only.update(i, &cloud).is_none());
+        cloud_started |= cloud_only.in_progress();
+    }
+    assert!(
+        !cloud_started,
+        "the bend must not be a fall of the cloud's own"
+    );
+    let end = alone
+        .finish()
+        .expect("the skeleton alone is a fall cut short");
+    assert_eq!(end.confirmation, FallConfirmation::EndOfStream);
+    assert_eq!(beside.finish(), None, "beside the bending cloud it is not");
+}
+
+#[test]
+fn a_skeleton_fall_waits_for_the_cloud_to_reach_the_floor() {
+    // A fall as the skeleton shows it; the cloud comes down with it to a
+    // kneel (its top 0.75 m) and only sinks to the floor 1 s later, slowly
+    // (0.5 m/s, no fall of its own). The skeleton's fall is held until the
+    // cloud is low too, then raised, rather than dropped.
+    let scene = Scene::default();
+    let poses = motion(&STANDING, &PRONE, 1.0, 0.7, 3.0, Profile::Accelerating);
+    let kneel_until = 30 + 21 + 30;
+    // the kneeling cloud's top is further above the lying skeleton's head
+    // than the default tolerance between them
+    let params = FallParams {
+        skeleton_cloud_tolerance: 0.9,
+        ..FallParams::default()
+    };
+    let mut d = FallDetector::new(params).unwrap();
+    let mut events = Vec::new();
+    let mut cloud_low_from = None;
+    for (i, p) in poses.iter().enumerate() {
+        let mut obs = scene.observe(p);
+        let floor_top = if i < kneel_until {
+            0.75
+        } else {
+            0.75 - 0.5 * (i - kneel_until) as f32 / 30.0
+        };
+        if let Some(c) = obs.cloud.as_mut() {
+            let top = c.top_height.max(floor_top);
+            if top <= 0.6 && cloud_low_from.is_none() {
+                cloud_low_from = Some(i);
+            }
+            c.top_height = top;
+            c.centroid_height = c.centroid_height.max(0.6 * top);
+            c.vertical_extent = top - c.bottom_height;
+            c.aspect = 0.5;
+        }
+        events.extend(d.update(i, &obs));
+    }
+    events.extend(d.finish());
+    let low = cloud_low_from.expect("the cloud reaches the floor");
+    assert_eq!(events.len(), 1, "{events:?}");
+    let e = events[0];
+    assert_eq!(e.source, FallSource::Skeleton, "{e:?}");
+    assert_eq!(e.confirmation, FallConfirmation::OnFloor, "{e:?}");
+    assert!(
+        (low..=low + 3).contains(&e.confirm_frame),
+        "{e:?}, cloud low at {low}"
+    );
+    assert!((29..=35).contains(&e.onset_frame), "{e:?}");
+}
