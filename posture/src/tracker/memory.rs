@@ -186,26 +186,19 @@ impl Memory {
         Memory {
             scales: Some(self.scales_or_one()),
             prev: Some(*full),
-            prev2: None,
-            lost: false,
             last_heading: Some(full[HEADING]),
-            since_trusted: 0,
-            walk: VecDeque::new(),
-            ..self.clone()
+            typical_cost: self.typical_cost,
+            ..self.forgotten()
         }
     }
 
-    /// The memory without the person (the size stays).
+    /// The memory without the person: a new tracker's, the size kept (the
+    /// schedules of recovery, facing refits and length measurements start
+    /// over too).
     pub fn forgotten(&self) -> Memory {
         Memory {
-            prev: None,
-            prev2: None,
-            scales: None,
-            typical_cost: None,
-            last_heading: None,
-            lost: false,
-            walk: VecDeque::new(),
-            ..self.clone()
+            size: self.size,
+            ..Memory::default()
         }
     }
 }
@@ -218,6 +211,42 @@ mod tests {
         let mut f = standing(Vec3::new(0.0, 0.0, 2.0), &[1.0; N_LENGTHS]);
         f[HEADING] = heading;
         f
+    }
+
+    #[test]
+    fn a_forgotten_memory_is_a_new_trackers_of_the_same_size() {
+        let size = BodySize::of_height(1.9);
+        let mut m = Memory {
+            size,
+            eager_lengths: 7,
+            ..Memory::default()
+        };
+        for _ in 0..5 {
+            m = m.next_frame().adopted(&pose(0.3), TrackStatus::Tracked);
+        }
+        assert_ne!(
+            m,
+            Memory {
+                size,
+                ..Memory::default()
+            }
+        );
+        assert_eq!(
+            m.forgotten(),
+            Memory {
+                size,
+                ..Memory::default()
+            }
+        );
+        let posed = m.posed(&pose(0.2));
+        assert_eq!(
+            (posed.since_front, posed.since_lengths, posed.eager_lengths),
+            (0, 0, 0)
+        );
+        assert_eq!(
+            (posed.prev, posed.last_heading),
+            (Some(pose(0.2)), Some(0.2))
+        );
     }
 
     #[test]
