@@ -9,16 +9,17 @@
 //! facing the camera, and that is kept unless the evidence clearly says
 //! otherwise. The same holds for a tracked person whose fit turned the
 //! wrong way through side-on: a fit with its back to the camera is refitted
-//! facing it every few frames, unless the person is walking forwards that
-//! way.
+//! facing it every few frames; while the person walks forwards that way,
+//! the refit must cost less to be kept.
 
 use std::f32::consts::PI;
 
 use glam::Vec3;
 
+use super::layout::Full;
 use super::layout::{swap_arms, swap_legs, HEADING};
 use super::memory::Candidate;
-use super::policy::{front_is_kept, walks_forwards};
+use super::policy::{front_is_kept, walks_forwards, Priors};
 use super::search::{facing, Reach, Searcher};
 use super::TrackStatus;
 use crate::Error;
@@ -26,6 +27,12 @@ use crate::Error;
 /// A fit turned more than this (radians) from facing the camera counts as
 /// turned away: 100 degrees, past side-on.
 const TURNED_AWAY: f32 = 100.0 * PI / 180.0;
+
+/// Whether the root of `full` faces the camera (turned at most
+/// [`TURNED_AWAY`] from it).
+pub(super) fn faces_camera(full: &Full) -> bool {
+    wrap(full[HEADING]).abs() <= TURNED_AWAY
+}
 
 /// `a` wrapped into `(-pi, pi]`.
 fn wrap(a: f32) -> f32 {
@@ -39,32 +46,36 @@ fn wrap(a: f32) -> f32 {
 
 impl Searcher<'_> {
     /// The tracked fit `fit`, or its facing refit (see [`Self::prefer_front`])
-    /// when it has its back to the camera, the last try is at least
-    /// [`super::TrackerParams::front_every`] frames old and the person is
-    /// not walking forwards with their back to the camera (the walk of
+    /// when it has its back to the camera and the last try is at least
+    /// [`super::TrackerParams::front_every`] frames old. While the person
+    /// walks forwards with their back to the camera (the walk of
     /// [`super::TrackerParams::walk_flip_distance`] over the memory's
-    /// window). A kept refit starts a new velocity. A walk does not excuse
-    /// the fit for longer: a fit that turned the wrong way once stayed so
-    /// for the rest of a recording (UTKinect s03_e02, 700 frames).
+    /// window) the priors disagree ([`Priors`]), and the refit is kept only
+    /// when it costs less: an excuse that skipped the refit kept UTKinect
+    /// people turned away for 20-50 frames, while their Kinect skeletons
+    /// faced the camera. A kept refit starts a new velocity.
     pub fn face_camera(&mut self, mut fit: Candidate) -> Result<Candidate, Error> {
         let params = &self.engine.params;
         let every = params.front_every;
         if every == 0 || fit.status != TrackStatus::Tracked {
             return Ok(fit);
         }
-        if wrap(fit.full[HEADING]).abs() <= TURNED_AWAY || fit.memory.since_front < every {
+        if faces_camera(&fit.full) || fit.memory.since_front < every {
             return Ok(fit);
         }
         let body = &self.engine.body;
         let (forward, _) = facing(body, &fit.full);
         let up = body.base() * Vec3::Z;
         let limit = params.walk_flip_distance;
-        if limit > 0.0 && walks_forwards(&fit.memory.walk, up, forward, limit) {
-            return Ok(fit);
-        }
+        let walking_away = limit > 0.0 && walks_forwards(&fit.memory.walk, up, forward, limit);
+        let priors = if walking_away {
+            Priors::Disagree
+        } else {
+            Priors::Agree
+        };
         fit.memory.since_front = 0;
         let turned = fit.full;
-        let mut kept = self.prefer_front(fit, TrackStatus::Tracked)?;
+        let mut kept = self.prefer_front(fit, TrackStatus::Tracked, priors)?;
         if kept.full != turned {
             kept.memory.prev2 = None;
             kept.memory.walk.clear();
@@ -80,6 +91,7 @@ impl Searcher<'_> {
         &mut self,
         fit: Candidate,
         status: TrackStatus,
+        priors: Priors,
     ) -> Result<Candidate, Error> {
         let heading = wrap(fit.full[HEADING]);
         if heading.abs() <= TURNED_AWAY || fit.status == TrackStatus::NoPerson {
@@ -92,7 +104,7 @@ impl Searcher<'_> {
         let front = self.refine(&fit.memory, start, 0, status, Reach::WideLimbs)?;
         let evaluations = fit.evaluations + front.evaluations;
         let faces = wrap(front.full[HEADING]).abs() <= TURNED_AWAY;
-        if faces && front_is_kept(front.cost, fit.cost) {
+        if faces && front_is_kept(front.cost, fit.cost, priors) {
             return Ok(Candidate {
                 evaluations,
                 ..front

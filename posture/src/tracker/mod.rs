@@ -71,6 +71,7 @@ use crate::fitness::{Evidence, Silhouette};
 use crate::{Error, Plane};
 use layout::split;
 use memory::{Candidate, Memory};
+use policy::Priors;
 use search::{Engine, Reach, Searcher};
 use size::BodySize;
 
@@ -192,7 +193,7 @@ impl Tracker {
                         m.size = BodySize::of_height(h);
                     }
                     let fit = search.initial_step(&m, centroid)?;
-                    search.prefer_front(fit, TrackStatus::Initialised)?
+                    search.prefer_front(fit, TrackStatus::Initialised, Priors::Agree)?
                 } else if start.lost || start.prev.is_none() {
                     let unknown = start
                         .heading_window(
@@ -202,7 +203,7 @@ impl Tracker {
                         .is_none();
                     let fit = search.reacquire(&start, centroid)?;
                     if unknown {
-                        search.prefer_front(fit, TrackStatus::Reacquired)?
+                        search.prefer_front(fit, TrackStatus::Reacquired, Priors::Agree)?
                     } else {
                         fit
                     }

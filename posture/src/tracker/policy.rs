@@ -63,16 +63,41 @@ pub(super) fn standing_beats_tpose(standing: f32, tpose: f32) -> bool {
 /// front from back.
 pub(super) const FRONT_COST_RATIO: f32 = 1.15;
 
-/// Whether the facing refit of a fresh fit turned away (`front`) replaces
-/// it (`away`): unless clearly dearer ([`FRONT_COST_RATIO`]).
-pub(super) fn front_is_kept(front: f32, away: f32) -> bool {
-    front.is_finite() && front <= FRONT_COST_RATIO * away
+/// Two priors say which way a person faces: people mostly face a camera
+/// that watches them, and people mostly walk forwards. When they agree, a
+/// refit that follows them is kept unless clearly dearer; when they
+/// disagree (a person facing the camera while walking away from it, as a
+/// Kinect records someone it cannot see from behind, or one walking away
+/// with their back to it), neither is trusted over the evidence, and the
+/// refit is kept only when it costs less.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Priors {
+    /// The priors agree with the refit.
+    Agree,
+    /// The walk says one way, the camera the other.
+    Disagree,
+}
+
+/// Whether the facing refit of a fit turned away (`front`) replaces it
+/// (`away`): unless clearly dearer ([`FRONT_COST_RATIO`]), or, when the
+/// priors disagree, when cheaper.
+pub(super) fn front_is_kept(front: f32, away: f32, priors: Priors) -> bool {
+    let ratio = match priors {
+        Priors::Agree => FRONT_COST_RATIO,
+        Priors::Disagree => 1.0,
+    };
+    front.is_finite() && front <= ratio * away
 }
 
 /// Whether a fit turned about for walking backwards (`turned`) replaces the
-/// unturned one (`fit`): unless clearly dearer ([`WALK_FLIP_COST_RATIO`]).
-pub(super) fn turned_is_kept(turned: f32, fit: f32) -> bool {
-    turned <= WALK_FLIP_COST_RATIO * fit
+/// unturned one (`fit`): unless clearly dearer ([`WALK_FLIP_COST_RATIO`]),
+/// or, when the priors disagree, when cheaper.
+pub(super) fn turned_is_kept(turned: f32, fit: f32, priors: Priors) -> bool {
+    let ratio = match priors {
+        Priors::Agree => WALK_FLIP_COST_RATIO,
+        Priors::Disagree => 1.0,
+    };
+    turned <= ratio * fit
 }
 
 /// A tracked fit's cost against the running mean of good frames'.
@@ -180,8 +205,13 @@ mod tests {
     fn the_ratios_decide_the_standing_start_and_the_turn() {
         assert!(standing_beats_tpose(0.39, 0.5));
         assert!(!standing_beats_tpose(0.41, 0.5));
-        assert!(turned_is_kept(0.6, 0.5));
-        assert!(!turned_is_kept(0.61, 0.5));
+        assert!(turned_is_kept(0.6, 0.5, Priors::Agree));
+        assert!(!turned_is_kept(0.61, 0.5, Priors::Agree));
+        assert!(turned_is_kept(0.5, 0.5, Priors::Disagree));
+        assert!(!turned_is_kept(0.51, 0.5, Priors::Disagree));
+        assert!(front_is_kept(0.575, 0.5, Priors::Agree));
+        assert!(!front_is_kept(0.58, 0.5, Priors::Agree));
+        assert!(!front_is_kept(0.51, 0.5, Priors::Disagree));
     }
 
     #[test]

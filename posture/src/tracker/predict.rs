@@ -6,9 +6,10 @@
 
 use glam::Vec3;
 
+use super::front::faces_camera;
 use super::layout::{Full, HEADING, SCALES};
 use super::memory::{Candidate, Memory};
-use super::policy::{cheaper_start, check_cost, turned_is_kept, walks_backwards};
+use super::policy::{cheaper_start, check_cost, turned_is_kept, walks_backwards, Priors};
 use super::search::{facing, Reach, Searcher};
 use super::TrackStatus;
 use crate::Error;
@@ -88,7 +89,9 @@ impl Searcher<'_> {
     /// Keeps the walking direction of tracked frames; a person walking
     /// backwards (see [`super::TrackerParams::walk_flip_distance`]) is
     /// searched afresh turned about, and the turned fit kept unless it costs
-    /// clearly more ([`super::policy::WALK_FLIP_COST_RATIO`]).
+    /// clearly more ([`super::policy::WALK_FLIP_COST_RATIO`]); a fit that
+    /// faces the camera is turned away only when the turned fit costs less
+    /// (the priors disagree, [`super::policy::Priors`]).
     fn turn_if_walking_backwards(
         &mut self,
         mut fit: Candidate,
@@ -119,7 +122,14 @@ impl Searcher<'_> {
         };
         let mut turned = self.reacquire(&turned_about, centroid)?;
         turned.evaluations += fit.evaluations;
-        if turned_is_kept(turned.cost, fit.cost) {
+        // Turning a fit that faces the camera turns it away: the priors
+        // disagree.
+        let priors = if faces_camera(&fit.full) {
+            Priors::Disagree
+        } else {
+            Priors::Agree
+        };
+        if turned_is_kept(turned.cost, fit.cost, priors) {
             turned.memory.prev2 = None;
             return Ok(turned);
         }
