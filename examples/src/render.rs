@@ -2,11 +2,12 @@
 //! command line is here; the renderer is the library's.
 
 use std::path::PathBuf;
+use std::sync::Arc;
 
 use clap::{Args, ValueEnum};
 use posture_synth::{
-    render_joints_sequence, render_sequence, Bvh, GroundTruth, JointMotion, JointsFormat,
-    NoiseModel, RenderConfig,
+    render_joints_sequence_with_surface, render_sequence_with_surface, BodySurface, Bvh,
+    GroundTruth, JointMotion, JointsFormat, MeshBody, NoiseModel, RenderConfig,
 };
 
 use crate::cli::CliError;
@@ -43,6 +44,15 @@ pub enum TruthArg {
     InView,
     /// All 16 joints in every frame.
     All,
+}
+
+/// The body surface of `--body`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum BodyArg {
+    /// 20 capsules along the bones.
+    Capsule,
+    /// The MakeHuman mesh (read from --mesh-dir), skinned to the motion.
+    Mesh,
 }
 
 /// Options of `posture render`.
@@ -120,6 +130,33 @@ pub struct RenderArgs {
     /// Which joints joints.csv holds.
     #[arg(long, value_enum, default_value_t = TruthArg::InView)]
     pub truth: TruthArg,
+    /// The body drawn around the motion's joints (the ground truth is the
+    /// same either way).
+    #[arg(long, value_enum, default_value_t = BodyArg::Capsule)]
+    pub body: BodyArg,
+    /// The MakeHuman mesh folder for --body mesh (base.obj, rig.cmu_mb.json,
+    /// weights.cmu_mb.json) [default: $POSTURE_DATA_DIR/makehuman, else
+    /// ../shared/data/makehuman].
+    #[arg(long, value_name = "DIR")]
+    pub mesh_dir: Option<PathBuf>,
+}
+
+/// The mesh folder: `--mesh-dir`, else `$POSTURE_DATA_DIR/makehuman`, else
+/// `../shared/data/makehuman` from the current directory.
+pub fn mesh_dir(args: &RenderArgs) -> PathBuf {
+    args.mesh_dir.clone().unwrap_or_else(|| {
+        std::env::var_os("POSTURE_DATA_DIR")
+            .map_or_else(|| PathBuf::from("../shared/data"), PathBuf::from)
+            .join("makehuman")
+    })
+}
+
+/// The body surface the options ask for (loading the mesh for `mesh`).
+pub fn body_surface(args: &RenderArgs) -> Result<BodySurface, CliError> {
+    Ok(match args.body {
+        BodyArg::Capsule => BodySurface::Capsules,
+        BodyArg::Mesh => BodySurface::Mesh(Arc::new(MeshBody::load(&mesh_dir(args))?)),
+    })
 }
 
 /// The render options of the command line applied to the default
@@ -166,18 +203,20 @@ pub fn render_config(args: &RenderArgs) -> Result<RenderConfig, CliError> {
 /// `posture render <motion-file> --out <dir> [options]`.
 pub fn render_command(args: &RenderArgs) -> Result<(), CliError> {
     let mut cfg = render_config(args)?;
+    let surface = body_surface(args)?;
+    let body = surface.describe();
     let summary = if JointsFormat::from_path(&args.bvh).is_some() {
         // recorded skeletons: every recorded frame unless --step says otherwise
         cfg.frame_step = args.step.unwrap_or(1);
         let motion = JointMotion::load(&args.bvh)?;
-        render_joints_sequence(&motion, &cfg, &args.out)?
+        render_joints_sequence_with_surface(&motion, &cfg, surface, &args.out)?
     } else {
         let bvh = Bvh::load(&args.bvh)?;
-        render_sequence(&bvh, &cfg, &args.out)?
+        render_sequence_with_surface(&bvh, &cfg, surface, &args.out)?
     };
     println!(
         "{}",
-        serde_json::json!({"frames": summary.frames, "out": args.out.to_string_lossy()})
+        serde_json::json!({"frames": summary.frames, "out": args.out.to_string_lossy(), "body": body})
     );
     Ok(())
 }

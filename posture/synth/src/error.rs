@@ -56,6 +56,15 @@ pub enum Error {
         /// The limit.
         limit: usize,
     },
+    /// A MakeHuman mesh folder's file (OBJ, rig or weights) that cannot be
+    /// used.
+    #[error("{path}: bad body mesh file: {reason}")]
+    Mesh {
+        /// The file.
+        path: PathBuf,
+        /// What was wrong.
+        reason: String,
+    },
     /// A render parameter outside its valid range.
     #[error("invalid parameter {name}: {reason}")]
     InvalidParameter {

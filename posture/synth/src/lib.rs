@@ -14,6 +14,9 @@
 //! - Because the tracker's initial step needs a T-pose and most CMU clips do
 //!   not start with one, the scene starts with a T-pose built from the first
 //!   frame of motion and blends it into the motion (`tpose.rs`).
+//! - [`BodySurface::Mesh`] draws the MakeHuman mesh ([`MeshBody`],
+//!   `mesh.rs`) instead of the capsules: posed from the same landmarks by
+//!   linear blend skinning (`skin.rs`) and z-buffered (`raster.rs`).
 //! - [`render_sequence`] writes it all as a sequence folder.
 //!
 //! Joint mapping (person's own left and right; the Character Creator `L`
@@ -37,6 +40,9 @@
 //! - `rand_distr`: the standard normal deviates of the axial depth noise
 //!   (`StandardNormal`, a ziggurat sampler), instead of a hand-written
 //!   transform.
+//! - `serde_json`: reading the MakeHuman rig and skin-weight files
+//!   (`rig.cmu_mb.json`, `weights.cmu_mb.json`) of the mesh body; already
+//!   the workspace's JSON library (`posture` writes its sequence files with it).
 //! - `thiserror`: the error enum.
 
 mod body;
@@ -49,10 +55,14 @@ mod error;
 mod joints_motion;
 mod level;
 mod mapping;
+mod mesh;
 mod noise;
 mod placement;
+mod raster;
 mod render;
 mod scene;
+mod skin;
+mod surface;
 mod tpose;
 
 use std::path::Path;
@@ -65,9 +75,11 @@ pub use config::{GroundTruth, RenderConfig, DETACHED_FIRST_FRAME_JUMP};
 pub use error::{BvhLimit, Error};
 pub use joints_motion::{JointMotion, JointsFormat, MSR_ACTION3D_FPS, UTKINECT_ID_RATE};
 pub use mapping::{HEAD_CENTRE_ABOVE_HEAD_BONE, PALM_ALONG_HAND};
+pub use mesh::{MeshBody, MESH_OBJ, MESH_RIG, MESH_UNIT, MESH_WEIGHTS};
 pub use noise::NoiseModel;
 pub use placement::CameraPlacement;
 pub use scene::{RenderedFrame, SyntheticScene, BELOW_FLOOR_SHARE};
+pub use surface::BodySurface;
 
 use posture::{SequenceMeta, SequenceWriter};
 
@@ -106,7 +118,18 @@ pub fn render_sequence(
     cfg: &RenderConfig,
     out_dir: &Path,
 ) -> Result<RenderSummary, Error> {
-    render_into(bvh, cfg, out_dir, false)
+    render_into(bvh, cfg, BodySurface::Capsules, out_dir, false)
+}
+
+/// [`render_sequence`] drawing the body as `surface` (the capsules or the
+/// MakeHuman mesh); the ground truth is the same.
+pub fn render_sequence_with_surface(
+    bvh: &Bvh,
+    cfg: &RenderConfig,
+    surface: BodySurface,
+    out_dir: &Path,
+) -> Result<RenderSummary, Error> {
+    render_into(bvh, cfg, surface, out_dir, false)
 }
 
 /// [`render_sequence`] into a folder that may hold a sequence already: its
@@ -117,7 +140,7 @@ pub fn rerender_sequence(
     cfg: &RenderConfig,
     out_dir: &Path,
 ) -> Result<RenderSummary, Error> {
-    render_into(bvh, cfg, out_dir, true)
+    render_into(bvh, cfg, BodySurface::Capsules, out_dir, true)
 }
 
 /// Renders a recorded joint motion ([`JointMotion`]: MSR Action3D or
@@ -130,7 +153,17 @@ pub fn render_joints_sequence(
     cfg: &RenderConfig,
     out_dir: &Path,
 ) -> Result<RenderSummary, Error> {
-    let scene = SyntheticScene::from_joints(motion, cfg)?;
+    render_joints_sequence_with_surface(motion, cfg, BodySurface::Capsules, out_dir)
+}
+
+/// [`render_joints_sequence`] drawing the body as `surface`.
+pub fn render_joints_sequence_with_surface(
+    motion: &JointMotion,
+    cfg: &RenderConfig,
+    surface: BodySurface,
+    out_dir: &Path,
+) -> Result<RenderSummary, Error> {
+    let scene = SyntheticScene::from_joints_with_surface(motion, cfg, surface)?;
     let what = format!(
         "{} ({} frames without a skeleton left out)",
         motion.path().display(),
@@ -142,10 +175,11 @@ pub fn render_joints_sequence(
 fn render_into(
     bvh: &Bvh,
     cfg: &RenderConfig,
+    surface: BodySurface,
     out_dir: &Path,
     replace: bool,
 ) -> Result<RenderSummary, Error> {
-    let scene = SyntheticScene::new(bvh, cfg)?;
+    let scene = SyntheticScene::with_surface(bvh, cfg, surface)?;
     let what = bvh.path().display().to_string();
     write_scene(&scene, &what, "BVH frames", cfg, out_dir, replace)
 }
@@ -159,10 +193,11 @@ fn write_scene(
     replace: bool,
 ) -> Result<RenderSummary, Error> {
     let source = format!(
-        "synthetic: {} rendered by posture::synth (capsule body, height x{}, girth x{}; camera {} m \
+        "synthetic: {} rendered by posture::synth ({}, height x{}, girth x{}; camera {} m \
          away, {} m high, yaw {} deg, pitch {} deg; seed {}); frames 0-{} are a T-pose and its \
          blend into the motion, then {frames_are} {}.. every {}; joints.csv: {}",
         what,
+        scene.surface().describe(),
         cfg.body.height_scale,
         cfg.body.girth_scale,
         cfg.camera.distance,

@@ -4,13 +4,13 @@ use glam::{DVec3, Vec3};
 use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;
 
-use super::body::{capsules, Capsule, CapsuleF};
 use super::bvh::Bvh;
 use super::config::{GroundTruth, RenderConfig, DETACHED_FIRST_FRAME_JUMP};
 use super::joints_motion::JointMotion;
 use super::mapping::{lm, Landmarks};
 use super::placement::{recorded_sensor, CameraPose};
 use super::render::Rays;
+use super::surface::BodySurface;
 use super::tpose;
 use crate::Error;
 use posture::{DepthImage, Intrinsics, JointSet, Plane};
@@ -63,6 +63,8 @@ pub struct SyntheticScene {
     source: Vec<Option<usize>>,
     tpose_frames: usize,
     radius_scale: f64,
+    surface: BodySurface,
+    mesh_scale: f64,
     floor: Plane,
     background: Vec<f32>,
     fps: f64,
@@ -133,14 +135,6 @@ fn frame_seed(seed: u64, frame: u64) -> u64 {
     z ^ (z >> 31)
 }
 
-/// The lowest y of a body's surface.
-fn lowest(l: &Landmarks, radius_scale: f64) -> f64 {
-    capsules(l, radius_scale)
-        .iter()
-        .map(Capsule::lowest_y)
-        .fold(f64::INFINITY, f64::min)
-}
-
 /// Share of a motion's frames whose lowest point may lie below the floor.
 /// A recorded skeleton (a Kinect tracker's output) now and then throws a
 /// foot far down for a few frames (UTKinect's s03_e01 by up to 0.6 m in 17
@@ -162,17 +156,39 @@ fn floor_level(mut lows: Vec<f64>) -> f64 {
 impl SyntheticScene {
     /// Places the motion `bvh` in front of the camera of `cfg`.
     pub fn new(bvh: &Bvh, cfg: &RenderConfig) -> Result<Self, Error> {
-        Self::place(&BvhSource(bvh), cfg)
+        Self::place(&BvhSource(bvh), cfg, BodySurface::Capsules)
+    }
+
+    /// [`SyntheticScene::new`] drawing the body as `surface`.
+    pub fn with_surface(
+        bvh: &Bvh,
+        cfg: &RenderConfig,
+        surface: BodySurface,
+    ) -> Result<Self, Error> {
+        Self::place(&BvhSource(bvh), cfg, surface)
+    }
+
+    /// [`SyntheticScene::from_joints`] drawing the body as `surface`.
+    pub fn from_joints_with_surface(
+        motion: &JointMotion,
+        cfg: &RenderConfig,
+        surface: BodySurface,
+    ) -> Result<Self, Error> {
+        Self::place(&JointSource(motion), cfg, surface)
     }
 
     /// Places a recorded joint motion (a Kinect skeleton sequence) in front
     /// of the camera of `cfg`, exactly as [`SyntheticScene::new`] places a
     /// BVH: the body's proportions are the recording's.
     pub fn from_joints(motion: &JointMotion, cfg: &RenderConfig) -> Result<Self, Error> {
-        Self::place(&JointSource(motion), cfg)
+        Self::place(&JointSource(motion), cfg, BodySurface::Capsules)
     }
 
-    fn place(bvh: &dyn MotionSource, cfg: &RenderConfig) -> Result<Self, Error> {
+    fn place(
+        bvh: &dyn MotionSource,
+        cfg: &RenderConfig,
+        surface: BodySurface,
+    ) -> Result<Self, Error> {
         cfg.validate()?;
         if cfg.recorded_camera.is_some() && !bvh.recorded() {
             return Err(Error::InvalidParameter {
@@ -207,16 +223,19 @@ impl SyntheticScene {
         let mut source = Vec::with_capacity(motion_count + prefix);
         let girth = f64::from(cfg.body.girth_scale);
         let start = bvh.landmarks(first)?;
-        let mut lows = vec![lowest(&start, girth)];
         for j in 0..motion_count {
             let i = first + j * cfg.frame_step;
-            let l = if j == 0 { start } else { bvh.landmarks(i)? };
-            if j > 0 {
-                lows.push(lowest(&l, girth));
-            }
-            frames.push(l);
+            frames.push(if j == 0 { start } else { bvh.landmarks(i)? });
             source.push(Some(i));
         }
+        let mesh_scale = if frames.is_empty() {
+            surface.scale_for(std::slice::from_ref(&start))
+        } else {
+            surface.scale_for(&frames)
+        };
+        let lowest = |l: &Landmarks| surface.lowest(l, girth, mesh_scale);
+        let mut lows = vec![lowest(&start)];
+        lows.extend(frames.iter().skip(1).map(lowest));
         let floor_y = floor_level(lows);
         let (forward, _, _) = tpose::facing(&start).ok_or_else(|| Error::BvhBones {
             path: bvh.path().to_path_buf(),
@@ -228,7 +247,7 @@ impl SyntheticScene {
                 reason: format!("frame {first} has a degenerate trunk; cannot build a T-pose"),
             };
             let t = tpose::t_pose(&start, 0.0).ok_or_else(degenerate)?;
-            let lift = DVec3::Y * (floor_y - lowest(&t, girth));
+            let lift = DVec3::Y * (floor_y - lowest(&t));
             let t = t.map(|p| p + lift, |d| d);
             let mut pre = vec![t; cfg.tpose_hold];
             for j in 0..cfg.tpose_blend {
@@ -277,10 +296,18 @@ impl SyntheticScene {
             source,
             tpose_frames,
             radius_scale: h * girth,
+            surface,
+            mesh_scale: mesh_scale * h,
             floor,
             background,
             fps: 1.0 / (bvh.frame_time() * cfg.frame_step as f64),
         })
+    }
+
+    /// The body surface it draws.
+    #[must_use]
+    pub fn surface(&self) -> &BodySurface {
+        &self.surface
     }
 
     /// The camera's intrinsics (millimetre depth units).
@@ -338,12 +365,15 @@ impl SyntheticScene {
     /// hits nothing), before noise.
     pub fn render_exact(&self, i: usize) -> Result<Vec<f32>, Error> {
         let l = self.camera_landmarks(i)?;
-        let caps: Vec<CapsuleF> = capsules(&l, self.radius_scale)
-            .iter()
-            .map(|c| c.map(|p| p))
-            .collect();
         let mut z = self.background.clone();
-        self.rays.capsules(&caps, &mut z);
+        self.surface.draw(
+            &l,
+            self.radius_scale,
+            self.mesh_scale,
+            &self.rays,
+            &self.k,
+            &mut z,
+        );
         Ok(z)
     }
 
