@@ -131,10 +131,11 @@ mod tests {
             }
         }
         assert!(hits > 150, "{hits}");
-        // the winding does not matter
+        // the winding does not matter (to rounding)
         let mut z2 = vec![f32::INFINITY; k.pixel_count()];
         rasterise(&k, &tri, &[[0, 2, 1]], &mut z2);
-        assert_eq!(z, z2);
+        let same = z.iter().zip(&z2).all(|(a, b)| a == b || (a - b).abs() < 1e-5);
+        assert!(same, "the other winding renders other pixels");
     }
 
     #[test]
