@@ -124,3 +124,50 @@ impl BodySurface {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::test_mesh;
+    use crate::{Bvh, NoiseModel, RenderConfig, SyntheticScene, EXAMPLE_BVH};
+
+    #[test]
+    fn the_mesh_body_renders_a_person_where_the_joints_are() {
+        let Some(m) = test_mesh() else { return };
+        let bvh = Bvh::parse(EXAMPLE_BVH).unwrap();
+        let cfg = RenderConfig {
+            noise: NoiseModel::none(),
+            ..RenderConfig::default()
+        };
+        let caps = SyntheticScene::new(&bvh, &cfg).unwrap();
+        let mesh = SyntheticScene::with_surface(&bvh, &cfg, BodySurface::Mesh(Arc::new(m))).unwrap();
+        let k = mesh.intrinsics();
+        for i in [0, mesh.frame_count() - 1] {
+            // the same joints, but for the floor each body stands on: one
+            // shift of all of them, under 3 cm
+            let (jc, jm) = (caps.joints(i).unwrap(), mesh.joints(i).unwrap());
+            let shift = jm.joints[0].unwrap() - jc.joints[0].unwrap();
+            assert!(shift.length() < 0.03, "{shift}");
+            for (a, b) in jc.joints.iter().zip(&jm.joints) {
+                assert!((b.unwrap() - a.unwrap() - shift).length() < 1e-5);
+            }
+            let (zc, zm) = (caps.render_exact(i).unwrap(), mesh.render_exact(i).unwrap());
+            let nearer = zm.iter().zip(&zc).filter(|(m, c)| (*m - *c).abs() > 1e-6).count();
+            assert!(nearer > 100, "frame {i}: the mesh draws what the capsules do");
+            // every joint projects onto the body, within 25 cm of its depth
+            for p in mesh.joints(i).unwrap().joints.iter().flatten() {
+                let (u, v) = k.project(*p).unwrap();
+                let z = zm[v as usize * k.width as usize + u as usize];
+                assert!((z - p.z).abs() < 0.25, "frame {i}: joint {p} over depth {z}");
+            }
+        }
+        let t = std::time::Instant::now();
+        for i in 0..mesh.frame_count() {
+            mesh.render_exact(i).unwrap();
+        }
+        eprintln!(
+            "mesh body: {:.2} ms a frame (exact depth)",
+            t.elapsed().as_secs_f64() * 1e3 / mesh.frame_count() as f64
+        );
+    }
+}
