@@ -10,14 +10,21 @@
 #   cmu  the thirteen CMU clips (BVH)
 # Each sequence is run with a 30-frame T-pose prefix (scored after it) and
 # without one (scored from the first frame); a few also with the person
-# leaving the view for 60 frames and coming back ("gap").
+# leaving the view for 60 frames and coming back ("gap"); and every one with
+# the T-pose start on the MakeHuman mesh body instead of the capsules
+# ("mesh": --body mesh, the mesh from $MESH_DIR, default $root/makehuman).
 # Usage: benches/scripts/suite.sh [out-dir]      (needs ../shared/data)
 # JOBS=N runs N sequences at once (default 2). SUBSET=quick runs a fifth of
-# the sequences; VARIANTS=tpose only the T-pose start. BIN=path uses that
-# posture binary instead of building one.
+# the sequences; VARIANTS=a,b,.. only those of tpose, notpose, gap and mesh
+# (default all four; VARIANTS=tpose only the T-pose start). BIN=path uses
+# that posture binary instead of building one.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root="${POSTURE_DATA_DIR:-$(cd .. && pwd)/shared/data}"
+mesh_dir="${MESH_DIR:-$root/makehuman}"
+wanted="${VARIANTS:-all}"
+[ "$wanted" = all ] && wanted=tpose,notpose,gap,mesh
+want() { case ",$wanted," in *",$1,"*) return 0 ;; *) return 1 ;; esac; }
 out="${1:-target/suite}"
 rm -rf "$out"; mkdir -p "$out"
 if [ -z "${BIN:-}" ]; then
@@ -53,19 +60,19 @@ done
 if [ "${SUBSET:-}" = quick ]; then
   awk 'NR % 5 == 1' "$cases" > "$cases.q" && mv "$cases.q" "$cases"
 fi
-# the variants: tpose (default), notpose, and gap for every other UTKinect
-# and CMU case (the MSR recordings are too short to leave and come back)
+# the variants: tpose, notpose, gap for every other UTKinect and CMU case
+# (the MSR recordings are too short to leave and come back), and mesh
 variants="$out/variants.txt"
 : > "$variants"
 i=0
 while IFS='|' read -r name src file opts; do
-  echo "$name|$src|$file|$opts|tpose" >> "$variants"
-  [ "${VARIANTS:-all}" = tpose ] && continue
-  echo "$name|$src|$file|$opts --hold 0 --blend 0|notpose" >> "$variants"
+  want tpose && echo "$name|$src|$file|$opts|tpose" >> "$variants"
+  want notpose && echo "$name|$src|$file|$opts --hold 0 --blend 0|notpose" >> "$variants"
   if [ "$src" != msr ]; then
-    [ $((i % 2)) -eq 0 ] && echo "$name|$src|$file|$opts|gap" >> "$variants"
+    want gap && [ $((i % 2)) -eq 0 ] && echo "$name|$src|$file|$opts|gap" >> "$variants"
     i=$((i + 1))
   fi
+  want mesh && echo "$name|$src|$file|$opts --body mesh --mesh-dir $mesh_dir|mesh" >> "$variants"
 done < "$cases"
 run_one() {
   IFS='|' read -r name src file opts variant <<<"$1"

@@ -5,7 +5,8 @@ Usage: suite_table.py OUT_DIR
 
 Per run: the tracked joints (track/joints.csv) against the rendered truth
 (seq/joints.csv), frames before the T-pose's end (30) not scored in the
-tpose and gap variants. A joint of the truth with no estimate counts as a
+tpose, gap and mesh variants (mesh: the T-pose start on the MakeHuman mesh
+body). A joint of the truth with no estimate counts as a
 miss for PCK@10cm and is left out of the mean error, as `posture evaluate`
 scores. Every run is listed; none is dropped.
 """
@@ -104,7 +105,7 @@ def summary(runs):
 
 
 runs = {}
-for variant in ("tpose", "notpose", "gap"):
+for variant in ("tpose", "notpose", "gap", "mesh"):
     vdir = os.path.join(out, variant)
     if not os.path.isdir(vdir):
         continue
@@ -116,7 +117,7 @@ for variant in ("tpose", "notpose", "gap"):
 
 print("| variant | source | runs | frames | MPJPE cm | PCK@10cm | hands cm | labels | ms median (p95 median, max) | fall alerts |")
 print("|---|---|---|---|---|---|---|---|---|---|")
-for variant in ("tpose", "notpose"):
+for variant in ("tpose", "notpose", "mesh"):
     for src in ("msr", "utk", "cmu", "all"):
         rs = [r for (v, n), r in runs.items() if v == variant and (src == "all" or n.startswith(src))]
         if not rs:
@@ -126,14 +127,17 @@ for variant in ("tpose", "notpose"):
         print(f"| {variant} | {src} | {s['runs']} | {s['frames']} | {s['mpjpe']:.2f} | {s['pck']:.3f} | "
               f"{s['hands']:.1f} | {lab} | {s['ms']:.1f} ({s['p95']:.1f}, {s['p95max']:.1f}) | {s['falls']} |")
 print()
-print("Per joint, cm (T-pose start, all sources):")
+print("Per joint, cm (T-pose start, all sources; capsule body, and the mesh body):")
 print()
-rs = [r for (v, n), r in runs.items() if v == "tpose"]
-print("| " + " | ".join(JOINTS) + " |")
-print("|" + "---|" * len(JOINTS))
-print("| " + " | ".join(
-    f"{100 * statistics.fmean([d for r in rs for d in r['errs'][j]]):.1f}" if any(r['errs'][j] for r in rs) else "-"
-    for j in JOINTS) + " |")
+print("| body | " + " | ".join(JOINTS) + " |")
+print("|---|" + "---|" * len(JOINTS))
+for variant, body in (("tpose", "capsule"), ("mesh", "mesh")):
+    rs = [r for (v, n), r in runs.items() if v == variant]
+    if not rs:
+        continue
+    print(f"| {body} | " + " | ".join(
+        f"{100 * statistics.fmean([d for r in rs for d in r['errs'][j]]):.1f}" if any(r['errs'][j] for r in rs) else "-"
+        for j in JOINTS) + " |")
 print()
 print("Person leaves the view for 60 frames and comes back (frames 90-149): from 30 frames after the return,")
 print("the share of frames within 10 cm of the clean run's error, and both runs' MPJPE there:")

@@ -31,12 +31,12 @@ pub(crate) fn rasterise(k: &Intrinsics, vertices: &[Vec3], triangles: &[[u32; 3]
         let Some(c) = corners(vertices, t) else {
             continue;
         };
-        if c.iter().any(|p| !(p.z >= NEAR) || !p.is_finite()) {
+        if !c.iter().all(|p| p.is_finite() && p.z >= NEAR) {
             continue;
         }
         let [a, b, d] = c.map(project);
         let area = edge(a, b, d.0, d.1);
-        if !(area.abs() > 1e-12) {
+        if area.is_nan() || area.abs() <= 1e-12 {
             continue;
         }
         let lo_u = a.0.min(b.0).min(d.0).ceil().max(0.0);
@@ -134,7 +134,10 @@ mod tests {
         // the winding does not matter (to rounding)
         let mut z2 = vec![f32::INFINITY; k.pixel_count()];
         rasterise(&k, &tri, &[[0, 2, 1]], &mut z2);
-        let same = z.iter().zip(&z2).all(|(a, b)| a == b || (a - b).abs() < 1e-5);
+        let same = z
+            .iter()
+            .zip(&z2)
+            .all(|(a, b)| a == b || (a - b).abs() < 1e-5);
         assert!(same, "the other winding renders other pixels");
     }
 

@@ -140,7 +140,8 @@ mod tests {
             ..RenderConfig::default()
         };
         let caps = SyntheticScene::new(&bvh, &cfg).unwrap();
-        let mesh = SyntheticScene::with_surface(&bvh, &cfg, BodySurface::Mesh(Arc::new(m))).unwrap();
+        let mesh =
+            SyntheticScene::with_surface(&bvh, &cfg, BodySurface::Mesh(Arc::new(m))).unwrap();
         let k = mesh.intrinsics();
         for i in [0, mesh.frame_count() - 1] {
             // the same joints, but for the floor each body stands on: one
@@ -152,13 +153,23 @@ mod tests {
                 assert!((b.unwrap() - a.unwrap() - shift).length() < 1e-5);
             }
             let (zc, zm) = (caps.render_exact(i).unwrap(), mesh.render_exact(i).unwrap());
-            let nearer = zm.iter().zip(&zc).filter(|(m, c)| (*m - *c).abs() > 1e-6).count();
-            assert!(nearer > 100, "frame {i}: the mesh draws what the capsules do");
+            let nearer = zm
+                .iter()
+                .zip(&zc)
+                .filter(|(m, c)| (*m - *c).abs() > 1e-6)
+                .count();
+            assert!(
+                nearer > 100,
+                "frame {i}: the mesh draws what the capsules do"
+            );
             // every joint projects onto the body, within 25 cm of its depth
             for p in mesh.joints(i).unwrap().joints.iter().flatten() {
                 let (u, v) = k.project(*p).unwrap();
                 let z = zm[v as usize * k.width as usize + u as usize];
-                assert!((z - p.z).abs() < 0.25, "frame {i}: joint {p} over depth {z}");
+                assert!(
+                    (z - p.z).abs() < 0.25,
+                    "frame {i}: joint {p} over depth {z}"
+                );
             }
         }
         let t = std::time::Instant::now();
