@@ -19,7 +19,7 @@
 //! | chest (Spine1) | chest -> neck | shoulder axis |
 //! | neck (Neck) | neck -> skull base | shoulder axis |
 //! | upper neck (Neck1) | neck -> skull base | the head's left (up x forward) |
-//! | head (Head) | skull base -> head centre | the head's forward axis |
+//! | head (Head) | skull base -> head centre, rigid, the centre on the head joint | the head's forward axis |
 //! | clavicle (LeftShoulder) | neck -> shoulder | the chest's forward axis |
 //! | upper arm (LeftArm) | shoulder -> elbow | the elbow's hinge axis |
 //! | forearm (LeftForeArm) | elbow -> wrist | the elbow's hinge axis |
@@ -35,6 +35,11 @@
 //! rest axis carried by the trunk's rotation and then by the minimal
 //! rotation onto the posed upper segment. Between 10 and 35 degrees of bend
 //! the two are blended, so the twist never jumps.
+//!
+//! The head is not stretched: the sources put the skull base anywhere
+//! from 4 to 15 cm below the head centre (a Kinect skeleton's is 0.4 of the
+//! way from the neck to the head joint), and a stretched head looks like no
+//! head; its centre is put on the head joint and the neck stretches.
 //!
 //! Before the bones, the whole mesh is scaled by the subject's size (the
 //! ratio of the posed leg + trunk length to the rest one), so its girth is
@@ -193,6 +198,18 @@ impl Seg {
             rot,
         )
     }
+
+    /// As [`Seg::map`] but rigid (only the mesh's `scale`, no stretch) and
+    /// anchored at the segment's end: the head, whose centre goes where the
+    /// head joint is whatever the neck's length.
+    fn map_rigid_at_end(&self, scale: f64, fallback: DMat3) -> Affine {
+        let (_, rot) = self.map(scale, fallback);
+        let m = rot * scale;
+        Affine {
+            m,
+            t: self.b1 - m * self.b0,
+        }
+    }
 }
 
 fn outer(a: DVec3, b: DVec3) -> DMat3 {
@@ -267,7 +284,8 @@ fn part_transforms(r: &Landmarks, l: &Landmarks, scale: f64) -> [Affine; part::C
     let (neck, _) = seg(lm::NECK, lm::HEAD_BASE, sh0, sh1).map(scale, rc);
     let left = |x: &Landmarks| x.head_up.cross(x.head_forward);
     let (neck1, _) = seg(lm::NECK, lm::HEAD_BASE, left(r), left(l)).map(scale, rc);
-    let (head, _) = seg(lm::HEAD_BASE, lm::HEAD, r.head_forward, l.head_forward).map(scale, rc);
+    let head =
+        seg(lm::HEAD_BASE, lm::HEAD, r.head_forward, l.head_forward).map_rigid_at_end(scale, rc);
     out[part::PELVIS] = pelvis;
     out[part::WAIST] = waist;
     out[part::CHEST] = chest;
@@ -277,25 +295,19 @@ fn part_transforms(r: &Landmarks, l: &Landmarks, scale: f64) -> [Affine; part::C
     for s in 0..2 {
         let (clav, _) = seg(lm::NECK, lm::SHOULDER + s, DVec3::Z, rc * DVec3::Z).map(scale, rc);
         out[part::CLAVICLE + s] = clav;
-        let [sh, el, wr] = [lm::SHOULDER + s, lm::ELBOW + s, lm::WRIST + s];
-        let arm0 = (q[el] - q[sh]).normalize_or_zero();
-        let n0 = arm0
-            .cross((q[wr] - q[el]).normalize_or_zero())
-            .normalize_or_zero();
-        let n1 = hinge([p[sh], p[el], p[wr]], arm0, n0, rc);
-        let (ua, ra) = seg(sh, el, n0, n1).map(scale, rc);
-        let (fa, rf) = seg(el, wr, n0, n1).map(scale, ra);
-        let (hand, _) = seg(wr, lm::HAND_TIP + s, n0, n1).map(scale, rf);
+        let arm = [
+            lm::SHOULDER + s,
+            lm::ELBOW + s,
+            lm::WRIST + s,
+            lm::HAND_TIP + s,
+        ];
+        let bend0 = (q[arm[1]] - q[arm[0]]).cross(q[arm[2]] - q[arm[1]]);
+        let [ua, fa, hand] = limb(r, l, arm, bend0.normalize_or_zero(), rc, scale);
         out[part::UPPER_ARM + s] = ua;
         out[part::FOREARM + s] = fa;
         out[part::HAND + s] = hand;
-        let [hp, kn, an] = [lm::HIP + s, lm::KNEE + s, lm::ANKLE + s];
-        let thigh0 = (q[kn] - q[hp]).normalize_or_zero();
-        let k0 = DVec3::X;
-        let k1 = hinge([p[hp], p[kn], p[an]], thigh0, k0, rp);
-        let (th, rt) = seg(hp, kn, k0, k1).map(scale, rp);
-        let (sk, rs) = seg(kn, an, k0, k1).map(scale, rt);
-        let (ft, _) = seg(an, lm::TOE + s, k0, k1).map(scale, rs);
+        let leg = [lm::HIP + s, lm::KNEE + s, lm::ANKLE + s, lm::TOE + s];
+        let [th, sk, ft] = limb(r, l, leg, DVec3::X, rp, scale);
         out[part::THIGH + s] = th;
         out[part::SHANK + s] = sk;
         out[part::FOOT + s] = ft;
@@ -406,4 +418,33 @@ mod tests {
             }
         }
     }
+}
+
+/// The three parts of a limb with landmarks `j` (shoulder, elbow, wrist,
+/// hand tip; or hip, knee, ankle, toe): each segment framed by the limb's
+/// hinge axis, rest `n0`, posed from [`hinge`] with the trunk rotation
+/// `carry`; each part's fallback rotation is its parent's.
+fn limb(
+    r: &Landmarks,
+    l: &Landmarks,
+    j: [usize; 4],
+    n0: DVec3,
+    carry: DMat3,
+    scale: f64,
+) -> [Affine; 3] {
+    let (q, p) = (&r.p, &l.p);
+    let upper0 = (q[j[1]] - q[j[0]]).normalize_or_zero();
+    let n1 = hinge([p[j[0]], p[j[1]], p[j[2]]], upper0, n0, carry);
+    let seg = |a: usize, b: usize| Seg {
+        a0: q[a],
+        b0: q[b],
+        r0: n0,
+        a1: p[a],
+        b1: p[b],
+        r1: n1,
+    };
+    let (upper, ru) = seg(j[0], j[1]).map(scale, carry);
+    let (middle, rm) = seg(j[1], j[2]).map(scale, ru);
+    let (end, _) = seg(j[2], j[3]).map(scale, rm);
+    [upper, middle, end]
 }
