@@ -315,6 +315,35 @@ fn part_transforms(r: &Landmarks, l: &Landmarks, scale: f64) -> [Affine; part::C
     out
 }
 
+/// The three parts of a limb with landmarks `j` (shoulder, elbow, wrist,
+/// hand tip; or hip, knee, ankle, toe): each segment framed by the limb's
+/// hinge axis, rest `n0`, posed from [`hinge`] with the trunk rotation
+/// `carry`; each part's fallback rotation is its parent's.
+fn limb(
+    r: &Landmarks,
+    l: &Landmarks,
+    j: [usize; 4],
+    n0: DVec3,
+    carry: DMat3,
+    scale: f64,
+) -> [Affine; 3] {
+    let (q, p) = (&r.p, &l.p);
+    let upper0 = (q[j[1]] - q[j[0]]).normalize_or_zero();
+    let n1 = hinge([p[j[0]], p[j[1]], p[j[2]]], upper0, n0, carry);
+    let seg = |a: usize, b: usize| Seg {
+        a0: q[a],
+        b0: q[b],
+        r0: n0,
+        a1: p[a],
+        b1: p[b],
+        r1: n1,
+    };
+    let (upper, ru) = seg(j[0], j[1]).map(scale, carry);
+    let (middle, rm) = seg(j[1], j[2]).map(scale, ru);
+    let (end, _) = seg(j[2], j[3]).map(scale, rm);
+    [upper, middle, end]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -418,33 +447,4 @@ mod tests {
             }
         }
     }
-}
-
-/// The three parts of a limb with landmarks `j` (shoulder, elbow, wrist,
-/// hand tip; or hip, knee, ankle, toe): each segment framed by the limb's
-/// hinge axis, rest `n0`, posed from [`hinge`] with the trunk rotation
-/// `carry`; each part's fallback rotation is its parent's.
-fn limb(
-    r: &Landmarks,
-    l: &Landmarks,
-    j: [usize; 4],
-    n0: DVec3,
-    carry: DMat3,
-    scale: f64,
-) -> [Affine; 3] {
-    let (q, p) = (&r.p, &l.p);
-    let upper0 = (q[j[1]] - q[j[0]]).normalize_or_zero();
-    let n1 = hinge([p[j[0]], p[j[1]], p[j[2]]], upper0, n0, carry);
-    let seg = |a: usize, b: usize| Seg {
-        a0: q[a],
-        b0: q[b],
-        r0: n0,
-        a1: p[a],
-        b1: p[b],
-        r1: n1,
-    };
-    let (upper, ru) = seg(j[0], j[1]).map(scale, carry);
-    let (middle, rm) = seg(j[1], j[2]).map(scale, ru);
-    let (end, _) = seg(j[2], j[3]).map(scale, rm);
-    [upper, middle, end]
 }
