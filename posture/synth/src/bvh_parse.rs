@@ -335,7 +335,10 @@ fn strip_prefix_ci<'t>(text: &'t str, key: &str) -> Option<&'t str> {
     let mut rest = text;
     for word in key.split_whitespace() {
         rest = rest.trim_start();
-        if rest.len() < word.len() || !rest[..word.len()].eq_ignore_ascii_case(word) {
+        if !rest
+            .get(..word.len())
+            .is_some_and(|head| head.eq_ignore_ascii_case(word))
+        {
             return None;
         }
         rest = &rest[word.len()..];
