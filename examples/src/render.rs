@@ -220,3 +220,33 @@ pub fn render_command(args: &RenderArgs) -> Result<(), CliError> {
     );
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct T {
+        #[command(flatten)]
+        r: RenderArgs,
+    }
+
+    fn parse(list: &[&str]) -> RenderArgs {
+        T::try_parse_from(["render", "clip.bvh", "--out", "o"].iter().chain(list))
+            .unwrap()
+            .r
+    }
+
+    #[test]
+    fn the_body_is_the_capsules_unless_asked_and_a_missing_mesh_is_named() {
+        let a = parse(&[]);
+        assert_eq!(a.body, BodyArg::Capsule);
+        assert!(matches!(body_surface(&a), Ok(BodySurface::Capsules)));
+        let a = parse(&["--body", "mesh", "--mesh-dir", "/nonexistent/mh"]);
+        assert_eq!(mesh_dir(&a), PathBuf::from("/nonexistent/mh"));
+        let e = body_surface(&a).unwrap_err().to_string();
+        assert!(e.contains("/nonexistent/mh/base.obj"), "{e}");
+        assert!(T::try_parse_from(["render", "c.bvh", "--out", "o", "--body", "cube"]).is_err());
+    }
+}
