@@ -110,6 +110,17 @@ pub const HIP_HALF_WIDTH: f32 = 0.055;
 /// in `benches/BENCHMARKS.md`.
 pub const TORSO_LENGTH: f32 = 0.26;
 
+/// The upper arm (`l3`) from the shoulder joint's centre, as a share of
+/// the acromion-to-elbow length (Drillis & Contini's 0.186 H, the
+/// `dh-skeleton` default): the glenohumeral centre lies about 4-5 cm below
+/// the acromion (as for [`TORSO_LENGTH`]), so shoulder and elbow centres are
+/// about 0.16 H apart. Skeleton sources agree: the CMU rigs, MSR Action3D's
+/// and UTKinect's Kinect skeletons put the elbow 25-27 cm from the
+/// shoulder. Used where no T-pose measured the arm (a start from standing);
+/// a T-pose measures the whole arm and keeps the table's split, which
+/// measured better there (`benches/BENCHMARKS.md`, session 15).
+pub const UPPER_ARM_FROM_JOINT_CENTRE: f32 = 0.86;
+
 /// The height (metres) the tracker assumes before a frame gives one. A
 /// project choice (an adult of about average height).
 pub const DEFAULT_HEIGHT: f32 = 1.7;

@@ -11,7 +11,7 @@ use super::policy::standing_beats_tpose;
 use super::search::{Found, Reach, Searcher, Stage};
 use super::size::BodySize;
 use super::{tpose_angles, TrackStatus};
-use crate::anthropometry::SPINE_RADIUS;
+use crate::anthropometry::{SPINE_RADIUS, UPPER_ARM_FROM_JOINT_CENTRE};
 use crate::body::{N_ANGLES, N_LENGTHS};
 use crate::fitness::Evidence;
 use crate::Error;
@@ -81,6 +81,15 @@ fn shows_shoulder_width(up: Vec3, ev: &Evidence, centroid: Vec3) -> bool {
     xs[xs.len() - 1 - k] - xs[k] >= FACING_WIDTH * tall
 }
 
+/// The length scales of a start from standing, where no T-pose measured
+/// the body: an average adult's, the upper arm from the shoulder joint's
+/// centre ([`UPPER_ARM_FROM_JOINT_CENTRE`]).
+fn standing_scales() -> [f32; N_LENGTHS] {
+    let mut s = [1.0; N_LENGTHS];
+    s[2] = UPPER_ARM_FROM_JOINT_CENTRE;
+    s
+}
+
 impl Searcher<'_> {
     /// The paper's initial step from `memory` (whose size is the person's):
     /// the root and the length scales of a T-pose, then its angles; when
@@ -91,7 +100,7 @@ impl Searcher<'_> {
         let root = root_guess(&memory.size, centroid);
         if !self.engine.params.tpose_init {
             let m = Memory {
-                scales: Some([1.0; N_LENGTHS]),
+                scales: Some(standing_scales()),
                 eager_lengths: EAGER_FRAMES,
                 ..memory.clone()
             };
@@ -151,7 +160,7 @@ impl Searcher<'_> {
         centroid: Vec3,
     ) -> Result<Candidate, Error> {
         let m = Memory {
-            scales: Some([1.0; N_LENGTHS]),
+            scales: Some(standing_scales()),
             eager_lengths: EAGER_FRAMES,
             ..memory.clone()
         };

@@ -162,7 +162,9 @@ pub struct TrackerParams {
     /// more than [`TrackerParams::recover_cost`] is compared with a
     /// standing fit, kept if that costs less than 0.8 of it (the frame
     /// shows no T-pose). When false, the lengths of an average adult of the
-    /// observed height are used and the search starts from standing.
+    /// observed height are used (the upper arm measured from the shoulder
+    /// joint's centre, [`crate::anthropometry::UPPER_ARM_FROM_JOINT_CENTRE`])
+    /// and the search starts from standing.
     pub tpose_init: bool,
     /// Seed of the tracker's random numbers.
     pub seed: u64,
