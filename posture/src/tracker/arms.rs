@@ -2,14 +2,39 @@
 //! elsewhere ([`super::proposal::arm_proposals`]) is refitted from angles
 //! that put its hand there, and the refit kept when the fitness is lower.
 
-use super::layout::{singles, split, LIMBS};
+use super::layout::{singles, split, Full, LIMBS};
 use super::memory::Candidate;
 use super::policy::improves;
 use super::proposal::{arm_proposals, reach_with_arm};
 use super::search::{Searcher, Stage};
 use super::TrackStatus;
 use crate::body::N_ANGLES;
+use crate::fitness::link_support;
 use crate::Error;
+
+/// An arm nearest to at most this many nodes (all its links together)
+/// explains nothing of its own.
+const IDLE_ARM_NODES: usize = 1;
+
+/// The share by which a rescue's refit must lower the frame's cost to be
+/// kept: the refits that found a lost arm in the suite's cases lowered it
+/// by more (a margin of 3 % and one of 8 % kept the same ones there),
+/// while without a margin refits that lowered it by noise moved arms away
+/// from where they were (`benches/BENCHMARKS.md`, session 15).
+const RESCUE_MARGIN: f32 = 0.08;
+
+/// Starting angles (flexion, abduction, internal rotation, elbow flexion;
+/// radians, the same for either arm) of the rescue's refits: hanging by the
+/// side, the hand on the hip (elbow out), reaching forward, held out to the
+/// side, raised, and across the chest.
+const ARM_STARTS: [[f32; 4]; 6] = [
+    [0.0, 0.15, 0.0, 0.2],
+    [0.0, 0.7, 0.6, 1.7],
+    [1.4, 0.0, 0.0, 0.2],
+    [0.0, 1.5, 0.0, 0.2],
+    [2.6, 0.3, 0.0, 0.3],
+    [1.2, 0.0, 1.2, 1.6],
+];
 
 impl Searcher<'_> {
     /// Refits each arm that the evidence proposes a new place for, from
@@ -44,6 +69,71 @@ impl Searcher<'_> {
             } else {
                 fit.evaluations = evaluations;
             }
+        }
+        Ok(fit)
+    }
+
+    /// Refits each arm from each of [`ARM_STARTS`] with one limb stage, and
+    /// keeps the best refit when it lowers the fitness by [`RESCUE_MARGIN`]:
+    /// every [`super::TrackerParams::arm_rescue_every`] frames, and whenever
+    /// an arm's links are nearest to almost no node ([`IDLE_ARM_NODES`]). A
+    /// kept refit is a jump, not a motion: the frame before is forgotten,
+    /// so that the next prediction does not carry it on (without that, a
+    /// kept refit of a dance swung the arm 1.4 m out over the next frames).
+    /// A fit found by a search that started as `status`.
+    pub fn arm_rescue(&mut self, fit: Candidate, status: TrackStatus) -> Result<Candidate, Error> {
+        let every = self.engine.params.arm_rescue_every;
+        if every == 0 {
+            return Ok(fit);
+        }
+        let mut fit = fit;
+        let due = fit.memory.since_rescue >= every;
+        if due {
+            fit.memory.since_rescue = 0;
+        }
+        let size = fit.memory.size;
+        let body = &self.engine.body;
+        let points = self.engine.points_of(&size, &fit.full);
+        let support = link_support(
+            &self.engine.params.fitness,
+            body,
+            size.height,
+            &points,
+            self.ev,
+        );
+        let unchanged = fit.full;
+        let angle_spread = f64::from(self.engine.params.angle_spread_deg.to_radians()) * 1.5;
+        for li in 0..2 {
+            let nodes: usize = body.limb_links(li).iter().map(|&k| support.nodes[k]).sum();
+            if nodes > IDLE_ARM_NODES && !due {
+                continue;
+            }
+            let mut best: Option<(Full, f32)> = None;
+            for angles in ARM_STARTS {
+                let mut start = fit.full;
+                for (&i, a) in LIMBS[li].iter().zip(angles) {
+                    start[i] = a;
+                }
+                let free = singles(LIMBS[li]);
+                let found = self.stage(&size, &start, &free, angle_spread, 1.0, Stage::Limb(li))?;
+                let c = self.fitness_of(&size, &found.best);
+                fit.evaluations += found.evaluations + 1;
+                if best.as_ref().is_none_or(|b| c < b.1) {
+                    best = Some((found.best, c));
+                }
+            }
+            if let Some((full, c)) = best {
+                if improves(c, fit.cost * (1.0 - RESCUE_MARGIN)) {
+                    let since_rescue = fit.memory.since_rescue;
+                    fit = self.adopt(&fit.memory, full, c, status, fit.evaluations);
+                    fit.memory.prev2 = None;
+                    fit.memory.since_rescue = since_rescue;
+                }
+            }
+        }
+        // the confidence of an unchanged fit needs the same support
+        if fit.full == unchanged {
+            fit.support = Some(Box::new((unchanged, support)));
         }
         Ok(fit)
     }

@@ -4,7 +4,7 @@
 use glam::Vec3;
 
 use crate::body::{BodyModel, N_ANGLES, N_LENGTHS, N_ROOT};
-use crate::fitness::{link_support, Evidence, FitnessParams};
+use crate::fitness::{link_support, Evidence, FitnessParams, LinkSupport};
 use crate::Skeleton;
 
 /// What the tracker did in a frame.
@@ -86,7 +86,8 @@ const SUPPORT_SHARE: f32 = 0.25;
 /// are `points` against `ev`: for each link, the share of an even split of
 /// the nodes it explains ([`SUPPORT_SHARE`] of it counts as full) times
 /// `exp(-coverage / 5 cm)`, its mean coverage penalty; each joint takes the
-/// best of its links; halved for a lost fit, zero without a person.
+/// best of its links; halved for a lost fit, zero without a person. `known`
+/// is the support when a search already computed it for these points.
 pub(super) fn confidence(
     fitness: &FitnessParams,
     body: &BodyModel,
@@ -94,12 +95,20 @@ pub(super) fn confidence(
     status: TrackStatus,
     points: &[Vec3],
     ev: &Evidence,
+    known: Option<&LinkSupport>,
 ) -> [f32; 16] {
     let mut conf = [0.0f32; 16];
     if status == TrackStatus::NoPerson || ev.node_count() == 0 {
         return conf;
     }
-    let support = link_support(fitness, body, height, points, ev);
+    let computed;
+    let support = match known {
+        Some(s) => s,
+        None => {
+            computed = link_support(fitness, body, height, points, ev);
+            &computed
+        }
+    };
     let expected = (ev.node_count() as f32 / body.links().len() as f32 * SUPPORT_SHARE).max(1.0);
     for (k, l) in body.links().iter().enumerate() {
         let s = (support.nodes[k] as f32 / expected).min(1.0)

@@ -12,6 +12,7 @@ use super::layout::{standing, Full, HEADING, ROOT, SCALES};
 use super::size::{BodySize, DEFAULT_HEIGHT};
 use super::TrackStatus;
 use crate::body::{N_ANGLES, N_LENGTHS, N_ROOT};
+use crate::fitness::LinkSupport;
 use crate::Error;
 
 /// What the tracker remembers from frame to frame.
@@ -41,6 +42,9 @@ pub(super) struct Memory {
     /// Frames since a tracked fit turned away was last refitted facing the
     /// camera (see `front.rs`).
     pub since_front: usize,
+    /// Frames since the arms were last refitted from typical poses (see
+    /// `arms.rs`).
+    pub since_rescue: usize,
     /// Frames since the lengths were last measured (see `lengths.rs`).
     pub since_lengths: usize,
     /// Measurements left that are made every frame rather than every
@@ -64,6 +68,7 @@ impl Default for Memory {
             since_trusted: 0,
             walk: VecDeque::new(),
             since_front: 0,
+            since_rescue: 0,
             since_lengths: 0,
             eager_lengths: 0,
         }
@@ -83,6 +88,20 @@ pub(super) struct Candidate {
     pub evaluations: usize,
     /// The memory after it.
     pub memory: Memory,
+    /// The per-link support of a parameter vector against this frame's
+    /// evidence, when a search computed it (see [`Candidate::support_of`]).
+    pub support: Option<Box<(Full, LinkSupport)>>,
+}
+
+impl Candidate {
+    /// The support stored with the candidate, if it was computed for its
+    /// own parameter vector.
+    pub fn support_of(&self) -> Option<&LinkSupport> {
+        self.support
+            .as_deref()
+            .filter(|(full, _)| *full == self.full)
+            .map(|(_, s)| s)
+    }
 }
 
 impl Memory {
@@ -92,6 +111,7 @@ impl Memory {
         Memory {
             since_trusted: self.since_trusted.saturating_add(1),
             since_front: self.since_front.saturating_add(1),
+            since_rescue: self.since_rescue.saturating_add(1),
             since_lengths: self.since_lengths.saturating_add(1),
             ..self.clone()
         }
@@ -136,6 +156,7 @@ impl Memory {
             status,
             evaluations,
             memory: self,
+            support: None,
         }
     }
 

@@ -235,6 +235,7 @@ impl Tracker {
             c.status,
             &points,
             ev,
+            c.support_of(),
         );
         Fit {
             status: c.status,

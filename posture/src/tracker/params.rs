@@ -116,6 +116,14 @@ pub struct TrackerParams {
     /// Baak et al. 2011). Off, the independent suite's hands are 2-4 cm
     /// worse (`benches/BENCHMARKS.md`, session 13).
     pub arm_proposals: bool,
+    /// Every this many tracked frames, and whenever an arm is nearest to
+    /// almost no node, each arm is refitted from six typical arm poses
+    /// (hanging, hand on the hip, forward, to the side, raised, across the
+    /// chest) and the best refit kept when it lowers the fitness by a
+    /// clear margin (see the tracker's `arms.rs`): an arm lost along the
+    /// trunk or on the other arm leaves no node unexplained for a proposal
+    /// to find. 0 disables it.
+    pub arm_rescue_every: usize,
     /// Rounds of the compass search that polishes the fit of each predicted
     /// frame and of each fresh search from a standing pose: in each round
     /// every angle and root coordinate in turn moves one step up, else
@@ -198,6 +206,7 @@ impl Default for TrackerParams {
             prediction_starts: 2,
             leg_swap: true,
             arm_proposals: true,
+            arm_rescue_every: 10,
             polish_rounds: 4,
             polish_step_deg: 3.0,
             motion_prior: 0.01,
@@ -436,6 +445,7 @@ mod tests {
             polish_rounds: 0,
             walk_flip_distance: 0.0,
             front_every: 0,
+            arm_rescue_every: 0,
             length_every: 0,
             motion_prior: 0.0,
             ..d()

@@ -64,6 +64,11 @@ impl Searcher<'_> {
             } else {
                 fit
             };
+            let fit = if fit.status.is_tracked() {
+                self.arm_rescue(fit, TrackStatus::Tracked)?
+            } else {
+                fit
+            };
             return self.measure_lengths(fit);
         }
         m.since_recovery = 0;

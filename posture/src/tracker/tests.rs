@@ -42,7 +42,13 @@ fn full_of(t: &Tracker, q: &[f32; N_ANGLES], root: &[f32; N_ROOT]) -> Full {
 
 /// Nodes spread along the links of a pose (every link, four apiece).
 fn evidence_of(t: &Tracker, q: &[f32; N_ANGLES], root: &[f32; N_ROOT]) -> Evidence {
-    let points = t.engine.points_of(&t.memory.size, &full_of(t, q, root));
+    evidence_of_full(t, &full_of(t, q, root))
+}
+
+/// Nodes spread along the links of a full parameter vector (every link,
+/// four apiece).
+fn evidence_of_full(t: &Tracker, full: &Full) -> Evidence {
+    let points = t.engine.points_of(&t.memory.size, full);
     let mut nodes = Vec::new();
     for l in t.body().links() {
         for k in 0..4 {
@@ -52,6 +58,20 @@ fn evidence_of(t: &Tracker, q: &[f32; N_ANGLES], root: &[f32; N_ROOT]) -> Eviden
     let degrees = vec![2; nodes.len()];
     t.evidence(&nodes, &degrees, None, None)
         .expect("finite nodes")
+}
+
+/// A tracked candidate of `full` against `ev` in `t`'s memory, its cost
+/// well within the typical.
+fn tracked_candidate(t: &mut Tracker, ev: &Evidence, full: Full) -> memory::Candidate {
+    let search = Searcher {
+        engine: &t.engine,
+        ev,
+        rng: &mut t.rng,
+    };
+    let cost = search.fitness_of(&t.memory.size, &full);
+    let mut memory = t.memory.clone();
+    memory.typical_cost = Some(cost * 2.0);
+    memory.candidate(full, cost, TrackStatus::Tracked, 0)
 }
 
 /// A tracker that last saw [`pose`], and evidence of that pose.
@@ -301,4 +321,61 @@ fn a_tracked_fit_with_its_back_to_the_camera_is_refitted_facing_it_when_due() {
     assert!(heading.cos() > 0.0, "still turned away: heading {heading}");
     assert_eq!(kept.memory.since_front, 0);
     assert!(kept.cost <= cost * 1.15, "{} against {cost}", kept.cost);
+}
+
+#[test]
+fn a_lost_arm_is_refitted_from_typical_poses_when_due() {
+    // Evidence of a person with both arms hanging; the fit has its left arm
+    // held out to the side, where no node is. Not due, arms that explain
+    // nodes are left alone; when due, the arm is refitted from the typical
+    // poses and comes down, the frame much cheaper, its velocity
+    // forgotten.
+    let mut params = TrackerParams::default();
+    params.fitness.form = crate::fitness::FitnessForm::Axis;
+    let mut t = Tracker::new(params, Vec3::NEG_Y).expect("valid settings");
+    let hanging = [0.0; N_ANGLES];
+    let root = [0.0, 0.1, 3.0, 0.0, 0.0, 0.0];
+    t.set_pose(&hanging, &root).expect("finite pose");
+    let truth = full_of(&t, &hanging, &root);
+    let ev = evidence_of_full(&t, &truth);
+    // Both arms where the nodes are, not due: nothing is tried.
+    let right = tracked_candidate(&mut t, &ev, truth);
+    let mut search = Searcher {
+        engine: &t.engine,
+        ev: &ev,
+        rng: &mut t.rng,
+    };
+    let same = search
+        .arm_rescue(right.clone(), TrackStatus::Tracked)
+        .expect("a search");
+    assert_eq!(
+        (same.full, same.evaluations),
+        (right.full, right.evaluations)
+    );
+    // The left arm held out to the side.
+    let mut raised = truth;
+    raised[LIMBS[0][1]] = 1.6;
+    let mut fit = tracked_candidate(&mut t, &ev, raised);
+    fit.memory.prev2 = Some(raised);
+    fit.memory.since_rescue = t.engine.params.arm_rescue_every;
+    let before = fit.cost;
+    let mut search = Searcher {
+        engine: &t.engine,
+        ev: &ev,
+        rng: &mut t.rng,
+    };
+    let rescued = search
+        .arm_rescue(fit, TrackStatus::Tracked)
+        .expect("a search");
+    assert!(
+        rescued.cost < 0.9 * before,
+        "{} against {before}",
+        rescued.cost
+    );
+    assert!(
+        rescued.full[LIMBS[0][1]].abs() < 0.8,
+        "abduction {}",
+        rescued.full[LIMBS[0][1]]
+    );
+    assert_eq!(rescued.memory.prev2, None);
 }
