@@ -97,7 +97,7 @@ impl Track {
     /// is low (two of its last three samples low, as the floor phase reads
     /// it).
     pub fn low_at(&self, frame: usize) -> bool {
-        self.samples.back().is_some_and(|s| s.frame == frame) && self.robust_low()
+        self.seen_at(frame) && self.robust_low()
     }
 
     /// Whether the source's last sample is from `frame`.

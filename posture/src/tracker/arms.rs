@@ -1,6 +1,12 @@
 //! The arm refit from bottom-up proposals: an arm that the evidence says is
 //! elsewhere ([`super::proposal::arm_proposals`]) is refitted from angles
 //! that put its hand there, and the refit kept when the fitness is lower.
+//! And the rescue of a lost arm: an arm that lies on the other arm (both
+//! fitted to one raised arm) or by the head, while the real arm (a hand on
+//! the hip, the arm hanging by the side) is explained by the trunk's
+//! surface well enough that no node is left unexplained to propose it, is
+//! refitted from a few typical arm poses, and the best refit kept when it
+//! is clearly cheaper.
 
 use super::layout::{singles, split, Full, LIMBS};
 use super::memory::Candidate;
@@ -60,14 +66,9 @@ impl Searcher<'_> {
             );
             let mut start = fit.full;
             start[..N_ANGLES].copy_from_slice(&reached);
-            let free = singles(LIMBS[p.limb]);
-            let found = self.stage(&size, &start, &free, angle_spread, 1.0, Stage::Limb(p.limb))?;
-            let c = self.fitness_of(&size, &found.best);
-            let evaluations = fit.evaluations + found.evaluations + 1;
+            let (refit, c) = self.refit_arm(&mut fit, &start, p.limb, angle_spread)?;
             if improves(c, fit.cost) {
-                fit = self.adopt(&fit.memory, found.best, c, status, evaluations);
-            } else {
-                fit.evaluations = evaluations;
+                fit = self.adopt(&fit.memory, refit, c, status, fit.evaluations);
             }
         }
         Ok(fit)
@@ -114,20 +115,15 @@ impl Searcher<'_> {
                 for (&i, a) in LIMBS[li].iter().zip(angles) {
                     start[i] = a;
                 }
-                let free = singles(LIMBS[li]);
-                let found = self.stage(&size, &start, &free, angle_spread, 1.0, Stage::Limb(li))?;
-                let c = self.fitness_of(&size, &found.best);
-                fit.evaluations += found.evaluations + 1;
+                let (refit, c) = self.refit_arm(&mut fit, &start, li, angle_spread)?;
                 if best.as_ref().is_none_or(|b| c < b.1) {
-                    best = Some((found.best, c));
+                    best = Some((refit, c));
                 }
             }
             if let Some((full, c)) = best {
                 if improves(c, fit.cost * (1.0 - RESCUE_MARGIN)) {
-                    let since_rescue = fit.memory.since_rescue;
                     fit = self.adopt(&fit.memory, full, c, status, fit.evaluations);
                     fit.memory.prev2 = None;
-                    fit.memory.since_rescue = since_rescue;
                 }
             }
         }
@@ -136,5 +132,22 @@ impl Searcher<'_> {
             fit.support = Some(Box::new((unchanged, support)));
         }
         Ok(fit)
+    }
+
+    /// One limb stage of arm `li` from `start` (the rest of `fit`'s pose
+    /// held), its result and cost; the evaluations are added to `fit`'s.
+    fn refit_arm(
+        &mut self,
+        fit: &mut Candidate,
+        start: &Full,
+        li: usize,
+        angle_spread: f64,
+    ) -> Result<(Full, f32), Error> {
+        let size = fit.memory.size;
+        let free = singles(LIMBS[li]);
+        let found = self.stage(&size, start, &free, angle_spread, 1.0, Stage::Limb(li))?;
+        let c = self.fitness_of(&size, &found.best);
+        fit.evaluations += found.evaluations + 1;
+        Ok((found.best, c))
     }
 }

@@ -93,17 +93,16 @@ impl Searcher<'_> {
         status: TrackStatus,
         priors: Priors,
     ) -> Result<Candidate, Error> {
-        let heading = wrap(fit.full[HEADING]);
-        if heading.abs() <= TURNED_AWAY || fit.status == TrackStatus::NoPerson {
+        if faces_camera(&fit.full) || fit.status == TrackStatus::NoPerson {
             return Ok(fit);
         }
         let mut start = fit.full;
         swap_arms(&mut start);
         swap_legs(&mut start);
-        start[HEADING] = wrap(heading + PI);
+        start[HEADING] = wrap(wrap(fit.full[HEADING]) + PI);
         let front = self.refine(&fit.memory, start, 0, status, Reach::WideLimbs)?;
         let evaluations = fit.evaluations + front.evaluations;
-        let faces = wrap(front.full[HEADING]).abs() <= TURNED_AWAY;
+        let faces = faces_camera(&front.full);
         if faces && front_is_kept(front.cost, fit.cost, priors) {
             return Ok(Candidate {
                 evaluations,

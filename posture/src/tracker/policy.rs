@@ -78,26 +78,29 @@ pub(super) enum Priors {
     Disagree,
 }
 
+impl Priors {
+    /// How many times dearer a refit may be and still be kept: `agreed`
+    /// when the priors agree, 1 (cheaper only) when they disagree.
+    fn ratio(self, agreed: f32) -> f32 {
+        match self {
+            Priors::Agree => agreed,
+            Priors::Disagree => 1.0,
+        }
+    }
+}
+
 /// Whether the facing refit of a fit turned away (`front`) replaces it
 /// (`away`): unless clearly dearer ([`FRONT_COST_RATIO`]), or, when the
 /// priors disagree, when cheaper.
 pub(super) fn front_is_kept(front: f32, away: f32, priors: Priors) -> bool {
-    let ratio = match priors {
-        Priors::Agree => FRONT_COST_RATIO,
-        Priors::Disagree => 1.0,
-    };
-    front.is_finite() && front <= ratio * away
+    front.is_finite() && front <= priors.ratio(FRONT_COST_RATIO) * away
 }
 
 /// Whether a fit turned about for walking backwards (`turned`) replaces the
 /// unturned one (`fit`): unless clearly dearer ([`WALK_FLIP_COST_RATIO`]),
 /// or, when the priors disagree, when cheaper.
 pub(super) fn turned_is_kept(turned: f32, fit: f32, priors: Priors) -> bool {
-    let ratio = match priors {
-        Priors::Agree => WALK_FLIP_COST_RATIO,
-        Priors::Disagree => 1.0,
-    };
-    turned <= ratio * fit
+    turned <= priors.ratio(WALK_FLIP_COST_RATIO) * fit
 }
 
 /// A tracked fit's cost against the running mean of good frames'.
