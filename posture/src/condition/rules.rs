@@ -30,10 +30,10 @@ use crate::{Error, Label, Plane, Skeleton};
 /// | label | rule |
 /// |---|---|
 /// | lying | torso ≥ `lying_min_inclination_deg` from vertical, hip ≤ `lying_max_hip`·H, head ≤ `lying_max_head`·H |
-/// | standing | torso < `bending_min_inclination_deg`, hip ≥ `standing_min_hip`·H, the straighter knee flexed ≤ `standing_max_knee_flexion_deg` |
+/// | standing | torso < `bending_min_inclination_deg`, hip ≥ `standing_min_hip`·H, and the straighter knee flexed ≤ `standing_max_knee_flexion_deg` or the thighs (mean) ≤ `standing_max_thigh_inclination_deg` from straight down |
 /// | bending | torso ≥ `bending_min_inclination_deg`, hip ≥ `bending_min_hip`·H |
 /// | sitting | torso ≤ `sitting_max_inclination_deg`, hip ≤ `sitting_max_hip`·H, thighs (mean) ≥ `sitting_min_thigh_inclination_deg` from straight down (on a chair, on the floor with the legs out, on the heels) |
-/// | other | anything else (kneeling upright, all fours, a squat leaning far forward...) |
+/// | other | anything else (kneeling upright, all fours, a deep squat leaning far forward...) |
 ///
 /// The format has no squatting label: a squat with the torso within
 /// `sitting_max_inclination_deg` of vertical is sitting.
@@ -53,11 +53,23 @@ pub struct PostureRules {
     /// stance knees stay below about 20 degrees in gait; the swing knee (up
     /// to 60) is the other one.
     pub standing_max_knee_flexion_deg: f32,
-    /// Lowest hip height while bending (default 0.38 H): a stoop keeps the
+    /// Most mean thigh inclination from straight down at which a person
+    /// with both knees bent still stands (default 30): with the thighs
+    /// under an upright torso and the hips high, bent knees are soft knees
+    /// (or a depth skeleton's noisy shanks), not a seat. Walking swings each
+    /// thigh up to about 25 degrees.
+    pub standing_max_thigh_inclination_deg: f32,
+    /// Lowest hip height while bending (default 0.30 H): a stoop keeps the
     /// hips near standing height, a stoop with soft knees lowers them to about
-    /// 0.45 H; below this the person is squatting or kneeling.
+    /// 0.45 H, and picking something up from the floor with bent knees to
+    /// about 0.35 H; below this the person is on all fours (0.27 H) or
+    /// squatting.
     pub bending_min_hip: f32,
-    /// Highest hip height while sitting (default 0.42 H, as `standing_min_hip`).
+    /// Highest hip height while sitting (default 0.60 H): the rule needs the
+    /// thighs raised and is checked after standing, so its bound only
+    /// excludes hips above standing height (0.53 H to the hip joint, some
+    /// 0.06 H more to a depth camera's hip); a bar stool or a chair's edge
+    /// leaves the hips well above a chair's 0.30 H.
     pub sitting_max_hip: f32,
     /// Most torso inclination while sitting (default 45): people lean back or
     /// forward in a chair by up to about 30 degrees.
@@ -90,8 +102,9 @@ impl Default for PostureRules {
             bending_min_inclination_deg: 30.0,
             standing_min_hip: 0.42,
             standing_max_knee_flexion_deg: 35.0,
-            bending_min_hip: 0.38,
-            sitting_max_hip: 0.42,
+            standing_max_thigh_inclination_deg: 30.0,
+            bending_min_hip: 0.30,
+            sitting_max_hip: 0.60,
             sitting_max_inclination_deg: 45.0,
             sitting_min_thigh_inclination_deg: 45.0,
             lying_min_inclination_deg: 60.0,
@@ -244,6 +257,10 @@ impl PostureRules {
                 self.standing_max_knee_flexion_deg,
             ),
             (
+                "standing_max_thigh_inclination_deg",
+                self.standing_max_thigh_inclination_deg,
+            ),
+            (
                 "sitting_max_inclination_deg",
                 self.sitting_max_inclination_deg,
             ),
@@ -378,7 +395,8 @@ impl PostureRules {
             Label::Lying
         } else if incl < self.bending_min_inclination_deg
             && hip >= self.standing_min_hip
-            && straighter <= self.standing_max_knee_flexion_deg
+            && (straighter <= self.standing_max_knee_flexion_deg
+                || thigh <= self.standing_max_thigh_inclination_deg)
         {
             Label::Standing
         } else if incl >= self.bending_min_inclination_deg && hip >= self.bending_min_hip {

@@ -107,3 +107,46 @@ fn thresholds_move_the_boundaries() {
     let f = PostureRules::default().features(&s, &scene.floor());
     assert!(!f.body_height_measured && f.body_height == 1.70);
 }
+
+#[test]
+fn in_between_postures_get_the_nearer_label() {
+    // A depth camera's skeleton rarely holds the textbook poses: the knees of
+    // a standing person read bent, a perch leaves the hips high, and a pick-up
+    // from the floor bends the knees as well as the back. Each of these fell
+    // into `other` under the earlier thresholds (knee flexion only; sitting
+    // below 0.42 H; bending above 0.38 H).
+    let scene = Scene::default();
+    let soft_knees = Pose {
+        hip: 0.55 * H,
+        torso: 8.0,
+        thigh: [18.0, 12.0],
+        knee: [45.0, 48.0],
+    };
+    let perched = Pose {
+        hip: 0.50 * H,
+        torso: 12.0,
+        thigh: [60.0, 55.0],
+        knee: [55.0, 60.0],
+    };
+    let squat_pick_up = Pose {
+        hip: 0.34 * H,
+        torso: 45.0,
+        thigh: [40.0, 35.0],
+        knee: [70.0, 75.0],
+    };
+    for (pose, want) in [
+        (soft_knees, Label::Standing),
+        (perched, Label::Sitting),
+        (squat_pick_up, Label::Bending),
+    ] {
+        let (got, f) = label_in(&scene, &pose);
+        assert_eq!(got, want, "{pose:?}: {f:?}");
+    }
+    // the thigh limit of standing is what lets the soft knees stand
+    let knee_only = PostureRules {
+        standing_max_thigh_inclination_deg: 1.0,
+        ..PostureRules::default()
+    };
+    let c = knee_only.classify(&scene.skeleton(&soft_knees), &scene.floor());
+    assert_eq!(c.label, Label::Other, "{:?}", c.features);
+}
