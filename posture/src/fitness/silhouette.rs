@@ -156,6 +156,23 @@ impl Silhouette {
         outside + share * gap.max(0.0) * 0.5
     }
 
+    /// Whether the projection of `p` falls on a cell that sees the person
+    /// (read from the nearest cell, not interpolated); `None` when there is
+    /// no silhouette or `p` is behind the camera or projects outside the
+    /// image.
+    pub(crate) fn covers(&self, p: Vec3) -> Option<bool> {
+        let k = self.projection.as_ref()?;
+        if !(p.z > 0.05 && p.z.is_finite()) {
+            return None;
+        }
+        let u = k.fx * p.x / p.z + k.cx;
+        let v = k.fy * p.y / p.z + k.cy;
+        if !(u >= 0.0 && v >= 0.0 && (u as usize) < self.width && (v as usize) < self.height) {
+            return None;
+        }
+        Some(self.cells[v as usize * self.width + u as usize][0] == 0.0)
+    }
+
     /// Whether the vector build of the penalty sums (`simd`) may read the
     /// cells: they hold the grid and one spare cell (a read of two
     /// neighbouring cells may reach one past the last), and the cell indices

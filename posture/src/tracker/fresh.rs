@@ -118,7 +118,10 @@ impl Searcher<'_> {
         for group in LENGTH_GROUPS {
             free.push(group.iter().map(|&l| SCALES + l).collect());
         }
-        let found = self.search_headings(&memory.size, &template, &free, &INIT_HEADINGS)?;
+        let mut found = self.search_headings(&memory.size, &template, &free, &INIT_HEADINGS)?;
+        if self.engine.params.hips_from_parting {
+            found.best = self.hips_to_parting(&memory.size, &found.best);
+        }
         let m = Memory {
             scales: Some(found.best[SCALES..].try_into().unwrap_or([1.0; N_LENGTHS])),
             ..memory.clone()

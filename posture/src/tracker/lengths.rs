@@ -30,7 +30,7 @@ const SEARCH_REACH: f64 = 0.15;
 
 /// The length scales the measurement keeps within, against the average
 /// adult of the person's height (the scales are always against it).
-const SCALE_RANGE: (f64, f64) = (0.7, 1.45);
+pub(super) const SCALE_RANGE: (f64, f64) = (0.7, 1.45);
 
 /// The length slots measured while tracking: all but the head's (l1), which
 /// only the head's few nodes show.

@@ -51,6 +51,7 @@ mod arms;
 mod fit;
 mod fresh;
 mod front;
+mod hips;
 mod layout;
 mod lengths;
 mod memory;

@@ -174,6 +174,14 @@ pub struct TrackerParams {
     /// joint's centre, [`crate::anthropometry::UPPER_ARM_FROM_JOINT_CENTRE`])
     /// and the search starts from standing.
     pub tpose_init: bool,
+    /// In the initial step's T-pose, raise hip joints that sit below where
+    /// the legs part in the silhouette (plus the model's pelvis), trading
+    /// torso for thigh. A straight standing body alone cannot place the
+    /// hips along the trunk-and-leg line; feet apart can. Not in the
+    /// standing start, whose lengths are an average adult's and whose root
+    /// alone is fitted: a body fitted sunk there reads as low hips
+    /// (measured: CMU 006_15 without a T-pose, 4.6 to 15.6 cm).
+    pub hips_from_parting: bool,
     /// Seed of the tracker's random numbers.
     pub seed: u64,
 }
@@ -216,6 +224,7 @@ impl Default for TrackerParams {
             front_every: 10,
             length_every: 10,
             tpose_init: true,
+            hips_from_parting: true,
             seed: 0x5eed,
         }
     }

@@ -7,6 +7,7 @@ use pso::{Bounds, Problem};
 use super::layout::{singles, Full, LIMBS, SCALES};
 use super::problem::{MotionPrior, PoseProblem};
 use super::*;
+use crate::Joint;
 
 /// Small swarms: the tests look at what the searches leave, not at how
 /// well they fit.
@@ -378,4 +379,110 @@ fn a_lost_arm_is_refitted_from_typical_poses_when_due() {
         rescued.full[LIMBS[0][1]]
     );
     assert_eq!(rescued.memory.prev2, None);
+}
+
+/// The silhouette of `full`'s links, each drawn as a cylinder of the
+/// model's radius (no rounded ends, as the fitness sees them), by a 320x240
+/// camera at the origin (cells of one pixel).
+fn silhouette_of(t: &Tracker, full: &Full) -> Silhouette {
+    let f = 285.71f32;
+    let k = crate::Intrinsics {
+        width: 320,
+        height: 240,
+        fx: f64::from(f),
+        fy: f64::from(f),
+        cx: 160.0,
+        cy: 120.0,
+        depth_scale: 0.001,
+    };
+    let points = t.engine.points_of(&t.memory.size, full);
+    let project = |p: Vec3| glam::Vec2::new(f * p.x / p.z + 160.0, f * p.y / p.z + 120.0);
+    let (mut pixels, mut depths) = (Vec::new(), Vec::new());
+    for l in t.body().links() {
+        let (a, b) = (points[l.from], points[l.to]);
+        let (pa, pb) = (project(a), project(b));
+        let r = l.kind.radius_ratio() * t.memory.size.height * f / a.z.min(b.z);
+        let (lo, hi) = (pa.min(pb) - r, pa.max(pb) + r);
+        let ab = pb - pa;
+        for pu in lo.x.max(0.0) as u32..=(hi.x.min(319.0) as u32) {
+            for pv in lo.y.max(0.0) as u32..=(hi.y.min(239.0) as u32) {
+                let d = glam::Vec2::new(pu as f32, pv as f32) - pa;
+                let s = d.dot(ab) / ab.length_squared().max(1e-9);
+                if (0.0..=1.0).contains(&s) && (d - ab * s).length() <= r {
+                    pixels.push((pu, pv));
+                    depths.push(a.lerp(b, s));
+                }
+            }
+        }
+    }
+    Silhouette::new(&k, &pixels, &depths, 1).expect("a silhouette")
+}
+
+/// `full` with its hip joints `d` metres lower along the trunk-and-leg
+/// line (torso longer, thighs shorter) and its shoulders where they were.
+fn hips_lowered(t: &Tracker, full: &Full, d: f32) -> Full {
+    let size = &t.memory.size;
+    let mut out = *full;
+    out[SCALES + 4] += d / size.base_lengths[4];
+    out[SCALES + 6] -= d / size.base_lengths[6];
+    let at = |f: &Full| t.body().skeleton_joints(&t.engine.points_of(size, f));
+    let shift = at(full)[Joint::CenterShoulder.index()] - at(&out)[Joint::CenterShoulder.index()];
+    for (k, v) in shift.to_array().into_iter().enumerate() {
+        out[layout::ROOT + k] += v;
+    }
+    out
+}
+
+#[test]
+fn the_initial_step_raises_hips_that_sit_below_where_the_legs_part() {
+    let t = tracker();
+    let size = &t.memory.size;
+    let root = [0.0, 0.1, 3.0, 0.0, 0.0, 0.0];
+    let joints = |f: &Full| t.body().skeleton_joints(&t.engine.points_of(size, f));
+    let height = |f: &Full, j: Joint| -joints(f)[j.index()].y;
+    let mut apart = tpose_angles();
+    apart[LIMBS[2][1]] = 0.15;
+    apart[LIMBS[3][1]] = 0.15;
+    // narrow hips (the hip joints closer than a thigh's width): the thighs
+    // touch from the pelvis down, and the legs never part
+    for (q, hip_width, parts) in [(apart, 1.0, true), (tpose_angles(), 0.4, false)] {
+        let mut truth = full_of(&t, &q, &root);
+        truth[SCALES + 5] = hip_width;
+        let feet = joints(&truth)[Joint::LeftFoot.index()]
+            .distance(joints(&truth)[Joint::RightFoot.index()]);
+        let hips = joints(&truth)[Joint::LeftHip.index()]
+            .distance(joints(&truth)[Joint::RightHip.index()]);
+        assert_eq!(
+            feet > hips + 0.05,
+            parts,
+            "feet {feet} m apart, hips {hips} m"
+        );
+        assert_eq!(hips > 0.1, parts, "hips {hips} m apart");
+        let sil = silhouette_of(&t, &truth);
+        let mut ev = evidence_of_full(&t, &truth);
+        ev.silhouette = sil;
+        let mut rng = t.rng.clone();
+        let search = Searcher {
+            engine: &t.engine,
+            ev: &ev,
+            rng: &mut rng,
+        };
+        // the truth is left alone: its hips are where its legs part
+        let same = search.hips_to_parting(size, &truth);
+        let moved = height(&same, Joint::CenterHip) - height(&truth, Joint::CenterHip);
+        assert!(moved.abs() < 0.015, "the true hips moved {moved} m");
+        // hips fitted 8 cm low are raised back when the legs part, and
+        // kept when they do not
+        let low = hips_lowered(&t, &truth, 0.08);
+        let raised = search.hips_to_parting(size, &low);
+        let off = height(&raised, Joint::CenterHip) - height(&truth, Joint::CenterHip);
+        if parts {
+            assert!(off.abs() < 0.02, "hips {off} m from the truth's");
+        } else {
+            assert_eq!(raised, low);
+        }
+        let kept = joints(&raised)[Joint::CenterShoulder.index()]
+            .distance(joints(&low)[Joint::CenterShoulder.index()]);
+        assert!(kept < 1e-4, "the shoulders moved {kept} m");
+    }
 }
