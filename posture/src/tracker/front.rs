@@ -17,7 +17,7 @@ use std::f32::consts::PI;
 use glam::Vec3;
 
 use super::layout::Full;
-use super::layout::{swap_arms, swap_legs, HEADING};
+use super::layout::{swap_arms, swap_legs, HEADING, LIMBS, TRUNK_ANGLES};
 use super::memory::Candidate;
 use super::policy::{front_is_kept, walks_forwards, Priors};
 use super::search::{facing, Reach, Searcher};
@@ -32,6 +32,32 @@ const TURNED_AWAY: f32 = 100.0 * PI / 180.0;
 /// [`TURNED_AWAY`] from it).
 pub(super) fn faces_camera(full: &Full) -> bool {
     wrap(full[HEADING]).abs() <= TURNED_AWAY
+}
+
+/// The pose of `full` turned about: the same joints where they were, with
+/// front and back exchanged and so left and right (the ambiguity the
+/// fitness cannot settle). The root turns half a turn, the sides exchange
+/// their angles (the model's sides mirror each other, [`swap_arms`]), and
+/// what moved a joint forwards now moves it backwards, and what bent the
+/// trunk to its left bends it to its right: the limbs' flexion and
+/// internal rotation, the trunk's and the neck's angles and the root's two
+/// tilts change sign. Elbows and knees bend one way only and keep their
+/// angles; the search after it moves them. (Turning the root and swapping
+/// the sides alone put a stride's forward leg behind: on UTKinect's walks
+/// such a start's refit cost 2-3 times the turned fit it was to replace.)
+pub(super) fn turned_about(full: &Full) -> Full {
+    let mut out = *full;
+    swap_arms(&mut out);
+    swap_legs(&mut out);
+    out[HEADING] = wrap(wrap(full[HEADING]) + PI);
+    for limb in LIMBS {
+        out[limb[0]] = -out[limb[0]];
+        out[limb[2]] = -out[limb[2]];
+    }
+    for i in TRUNK_ANGLES.chain(HEADING + 1..HEADING + 3) {
+        out[i] = -out[i];
+    }
+    out
 }
 
 /// `a` wrapped into `(-pi, pi]`.
@@ -96,10 +122,7 @@ impl Searcher<'_> {
         if faces_camera(&fit.full) || fit.status == TrackStatus::NoPerson {
             return Ok(fit);
         }
-        let mut start = fit.full;
-        swap_arms(&mut start);
-        swap_legs(&mut start);
-        start[HEADING] = wrap(wrap(fit.full[HEADING]) + PI);
+        let start = turned_about(&fit.full);
         let front = self.refine(&fit.memory, start, 0, status, Reach::WideLimbs)?;
         let evaluations = fit.evaluations + front.evaluations;
         let faces = faces_camera(&front.full);

@@ -486,3 +486,40 @@ fn the_initial_step_raises_hips_that_sit_below_where_the_legs_part() {
         assert!(kept < 1e-4, "the shoulders moved {kept} m");
     }
 }
+
+#[test]
+fn a_pose_turned_about_keeps_its_joints_where_they_were_with_the_sides_exchanged() {
+    // A stride, one arm reaching forward and the other back, the trunk
+    // leaning forward and tilted: elbows and knees straight, the one thing
+    // the turn cannot keep.
+    let t = tracker();
+    let mut q = [0.0f32; N_ANGLES];
+    q[LIMBS[0][0]] = 0.7;
+    q[LIMBS[0][1]] = 0.3;
+    q[LIMBS[0][2]] = 0.2;
+    q[LIMBS[1][0]] = -0.4;
+    q[LIMBS[2][0]] = 0.35;
+    q[LIMBS[2][2]] = -0.1;
+    q[LIMBS[3][0]] = -0.25;
+    q[LIMBS[3][1]] = 0.1;
+    q[dh_skeleton::HumanModel::TORSO_ANGLES.start] = 0.3;
+    q[dh_skeleton::HumanModel::TORSO_ANGLES.start + 1] = 0.15;
+    q[dh_skeleton::HumanModel::NECK_ANGLES.start] = 0.2;
+    let root = [0.1, 0.1, 3.0, 0.4, 0.15, 0.1];
+    let full = full_of(&t, &q, &root);
+    let turned = front::turned_about(&full);
+    let at = |f: &Full| {
+        t.body()
+            .skeleton_joints(&t.engine.points_of(&t.memory.size, f))
+    };
+    let (before, after) = (at(&full), at(&turned));
+    for j in Joint::ALL {
+        let k = j.mirrored();
+        let d = before[j.index()].distance(after[k.index()]);
+        assert!(d < 1e-3, "{j:?} moved {d} m turned about (as {k:?})");
+    }
+    // the fronts are opposite
+    let (f0, _) = search::facing(t.body(), &full);
+    let (f1, _) = search::facing(t.body(), &turned);
+    assert!(f0.dot(f1) < -0.999, "{f0} {f1}");
+}
