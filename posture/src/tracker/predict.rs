@@ -6,8 +6,8 @@
 
 use glam::Vec3;
 
-use super::front::faces_camera;
-use super::layout::{Full, HEADING, SCALES};
+use super::front::{faces_camera, turned_about};
+use super::layout::{Full, SCALES};
 use super::memory::{Candidate, Memory};
 use super::policy::{cheaper_start, check_cost, turned_is_kept, walks_backwards, Priors};
 use super::search::{facing, Reach, Searcher};
@@ -55,7 +55,7 @@ impl Searcher<'_> {
         );
         m.typical_cost = check.typical;
         if !check.poor || m.since_recovery < params.recover_every {
-            let fit = self.turn_if_walking_backwards(fit, centroid)?;
+            let fit = self.turn_if_walking_backwards(fit)?;
             let fit = self.face_camera(fit)?;
             // After the recovery decision: an arm refit must not make a
             // wrong body look good enough to keep.
@@ -93,15 +93,12 @@ impl Searcher<'_> {
 
     /// Keeps the walking direction of tracked frames; a person walking
     /// backwards (see [`super::TrackerParams::walk_flip_distance`]) is
-    /// searched afresh turned about, and the turned fit kept unless it costs
+    /// refitted from its pose turned about ([`turned_about`]: the joints
+    /// kept, front and back exchanged), and the turned fit kept unless it costs
     /// clearly more ([`super::policy::WALK_FLIP_COST_RATIO`]); a fit that
     /// faces the camera is turned away only when the turned fit costs less
     /// (the priors disagree, [`super::policy::Priors`]).
-    fn turn_if_walking_backwards(
-        &mut self,
-        mut fit: Candidate,
-        centroid: Vec3,
-    ) -> Result<Candidate, Error> {
+    fn turn_if_walking_backwards(&mut self, mut fit: Candidate) -> Result<Candidate, Error> {
         let params = &self.engine.params;
         let limit = params.walk_flip_distance;
         if limit <= 0.0 || fit.status != TrackStatus::Tracked {
@@ -120,12 +117,14 @@ impl Searcher<'_> {
             return Ok(fit);
         }
         walk.clear();
-        let turned_about = Memory {
-            last_heading: Some(fit.full[HEADING] + std::f32::consts::PI),
-            since_trusted: 0,
-            ..fit.memory.clone()
-        };
-        let mut turned = self.reacquire(&turned_about, centroid)?;
+        let start = turned_about(&fit.full);
+        let mut turned = self.refine(
+            &fit.memory,
+            start,
+            0,
+            TrackStatus::Tracked,
+            Reach::WideLimbs,
+        )?;
         turned.evaluations += fit.evaluations;
         // Turning a fit that faces the camera turns it away: the priors
         // disagree.
