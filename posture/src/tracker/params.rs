@@ -122,7 +122,9 @@ pub struct TrackerParams {
     /// chest) and the best refit kept when it lowers the fitness by a
     /// clear margin (see the tracker's `arms.rs`): an arm lost along the
     /// trunk or on the other arm leaves no node unexplained for a proposal
-    /// to find. 0 disables it.
+    /// to find. 0 disables it. The default, 3, measured better than 10 and
+    /// 5 at three tracker seeds on the suite (`benches/BENCHMARKS.md`,
+    /// session 18), at no measurable frame time.
     pub arm_rescue_every: usize,
     /// Rounds of the compass search that polishes the fit of each predicted
     /// frame and of each fresh search from a standing pose: in each round
@@ -214,7 +216,7 @@ impl Default for TrackerParams {
             prediction_starts: 2,
             leg_swap: true,
             arm_proposals: true,
-            arm_rescue_every: 10,
+            arm_rescue_every: 3,
             polish_rounds: 4,
             polish_step_deg: 3.0,
             motion_prior: 0.01,
