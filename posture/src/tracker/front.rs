@@ -109,6 +109,19 @@ impl Searcher<'_> {
         Ok(kept)
     }
 
+    /// `fit` turned about ([`turned_about`]) and refitted there by a staged
+    /// search that is wide in every limb (the turn keeps the joints, but a
+    /// bent elbow or knee now bends the wrong way): the start of every
+    /// front-for-back refit. Its evaluations are the refit's alone.
+    pub(super) fn refit_turned_about(
+        &mut self,
+        fit: &Candidate,
+        status: TrackStatus,
+    ) -> Result<Candidate, Error> {
+        let start = turned_about(&fit.full);
+        self.refine(&fit.memory, start, 0, status, Reach::WideLimbs)
+    }
+
     /// The fresh fit `fit`, or, when it is turned away from the camera, its
     /// mirror image facing the camera refitted by a wide staged search,
     /// when that costs at most [`super::policy::FRONT_COST_RATIO`] times as
@@ -122,8 +135,7 @@ impl Searcher<'_> {
         if faces_camera(&fit.full) || fit.status == TrackStatus::NoPerson {
             return Ok(fit);
         }
-        let start = turned_about(&fit.full);
-        let front = self.refine(&fit.memory, start, 0, status, Reach::WideLimbs)?;
+        let front = self.refit_turned_about(&fit, status)?;
         let evaluations = fit.evaluations + front.evaluations;
         let faces = faces_camera(&front.full);
         if faces && front_is_kept(front.cost, fit.cost, priors) {

@@ -103,12 +103,22 @@ impl Searcher<'_> {
         if raise.is_nan() || raise <= 0.0 {
             return *full;
         }
+        self.hips_raised(size, full, raise)
+    }
+
+    /// `full` with its hip joints `raise` metres higher along the
+    /// trunk-and-leg line (lower for a negative `raise`): the torso that
+    /// much shorter, the thighs that much longer, and the root moved so
+    /// that the shoulders stay where they were.
+    pub(super) fn hips_raised(&self, size: &BodySize, full: &Full, raise: f32) -> Full {
+        let body = &self.engine.body;
+        let shoulders = |f: &Full| {
+            body.skeleton_joints(&self.engine.points_of(size, f))[Joint::CenterShoulder.index()]
+        };
         let mut out = *full;
-        out[SCALES + TORSO] -= raise / torso;
-        out[SCALES + THIGH] += raise / thigh;
-        // keep the shoulders where the fit put them
-        let moved = body.skeleton_joints(&self.engine.points_of(size, &out));
-        let shift = j(Joint::CenterShoulder) - moved[Joint::CenterShoulder.index()];
+        out[SCALES + TORSO] -= raise / size.base_lengths[TORSO];
+        out[SCALES + THIGH] += raise / size.base_lengths[THIGH];
+        let shift = shoulders(full) - shoulders(&out);
         for (k, d) in shift.to_array().into_iter().enumerate() {
             out[ROOT + k] += d;
         }

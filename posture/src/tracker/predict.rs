@@ -6,7 +6,7 @@
 
 use glam::Vec3;
 
-use super::front::{faces_camera, turned_about};
+use super::front::faces_camera;
 use super::layout::{Full, SCALES};
 use super::memory::{Candidate, Memory};
 use super::policy::{cheaper_start, check_cost, turned_is_kept, walks_backwards, Priors};
@@ -93,7 +93,7 @@ impl Searcher<'_> {
 
     /// Keeps the walking direction of tracked frames; a person walking
     /// backwards (see [`super::TrackerParams::walk_flip_distance`]) is
-    /// refitted from its pose turned about ([`turned_about`]: the joints
+    /// refitted from its pose turned about ([`Searcher::refit_turned_about`]: the joints
     /// kept, front and back exchanged), and the turned fit kept unless it costs
     /// clearly more ([`super::policy::WALK_FLIP_COST_RATIO`]); a fit that
     /// faces the camera is turned away only when the turned fit costs less
@@ -117,14 +117,7 @@ impl Searcher<'_> {
             return Ok(fit);
         }
         walk.clear();
-        let start = turned_about(&fit.full);
-        let mut turned = self.refine(
-            &fit.memory,
-            start,
-            0,
-            TrackStatus::Tracked,
-            Reach::WideLimbs,
-        )?;
+        let mut turned = self.refit_turned_about(&fit, TrackStatus::Tracked)?;
         turned.evaluations += fit.evaluations;
         // Turning a fit that faces the camera turns it away: the priors
         // disagree.

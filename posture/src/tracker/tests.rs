@@ -418,21 +418,6 @@ fn silhouette_of(t: &Tracker, full: &Full) -> Silhouette {
     Silhouette::new(&k, &pixels, &depths, 1).expect("a silhouette")
 }
 
-/// `full` with its hip joints `d` metres lower along the trunk-and-leg
-/// line (torso longer, thighs shorter) and its shoulders where they were.
-fn hips_lowered(t: &Tracker, full: &Full, d: f32) -> Full {
-    let size = &t.memory.size;
-    let mut out = *full;
-    out[SCALES + 4] += d / size.base_lengths[4];
-    out[SCALES + 6] -= d / size.base_lengths[6];
-    let at = |f: &Full| t.body().skeleton_joints(&t.engine.points_of(size, f));
-    let shift = at(full)[Joint::CenterShoulder.index()] - at(&out)[Joint::CenterShoulder.index()];
-    for (k, v) in shift.to_array().into_iter().enumerate() {
-        out[layout::ROOT + k] += v;
-    }
-    out
-}
-
 #[test]
 fn the_initial_step_raises_hips_that_sit_below_where_the_legs_part() {
     let t = tracker();
@@ -473,7 +458,7 @@ fn the_initial_step_raises_hips_that_sit_below_where_the_legs_part() {
         assert!(moved.abs() < 0.015, "the true hips moved {moved} m");
         // hips fitted 8 cm low are raised back when the legs part, and
         // kept when they do not
-        let low = hips_lowered(&t, &truth, 0.08);
+        let low = search.hips_raised(size, &truth, -0.08);
         let raised = search.hips_to_parting(size, &low);
         let off = height(&raised, Joint::CenterHip) - height(&truth, Joint::CenterHip);
         if parts {
