@@ -51,17 +51,25 @@ pub const FOOT_RADIUS: f32 = 0.022;
 
 // --- The fitted body's extremities and trunk (`body`) --------------------
 
-/// Hand length (wrist to fingertips) as a share of the forearm (not of
-/// `H`): Winter's hand 0.108 H over forearm 0.146 H.
-pub const HAND_PER_FOREARM: f32 = 0.74;
+/// The fitted hand's length, wrist to about the middle finger's second
+/// knuckle, as a share of the forearm (not of `H`): about 13 cm on a
+/// 1.75 m adult. A whole hand reaches 0.108 H (Winter), 0.74 of the
+/// forearm, but the fingers beyond the second knuckle are thin or curled
+/// and seldom reach a depth camera's cloud, and renderers draw the hand as
+/// a short capsule about the palm (`posture render`: wrist to the second
+/// knuckle). A hand drawn to the fingertips outreached the evidence: the
+/// fit shortened the forearm to pull the tips in and lengthened the upper
+/// arm to keep the reach, the elbow 3 cm too far out and the palm 4 cm
+/// short on every suite source (`benches/BENCHMARKS.md`, session 19).
+pub const HAND_PER_FOREARM: f32 = 0.5;
 
 /// Where the sequence format's hand joint (the centre of the palm) lies on
-/// the fitted hand: this share of the way from the wrist (the DH chain's end
-/// joint, which the fit places) to the fingertips. The palm's centre is
-/// about 45 % of the hand's length from the wrist (the sequence format's
-/// definition, `docs/sequence-format.md`; Winter's hand length 0.108 H),
-/// 8.5 cm on a 1.75 m adult.
-pub const PALM_ALONG_HAND: f32 = 0.45;
+/// the fitted hand ([`HAND_PER_FOREARM`]): this share of the way from the
+/// wrist (the DH chain's end joint, which the fit places) to the hand's
+/// end, a third of the forearm beyond the wrist: 8.5 cm on a 1.75 m adult,
+/// where the sequence format puts it (`docs/sequence-format.md`; Kinect's
+/// hand joint lies 7-9 cm beyond its wrist in MSR Action3D and UTKinect).
+pub const PALM_ALONG_HAND: f32 = 2.0 / 3.0;
 
 /// Ankle-to-toe reach, forward, as a share of the shank (not of `H`): about
 /// 0.11 H over 0.246 H (Winter's foot length 0.152 H less the heel behind
@@ -116,9 +124,10 @@ pub const TORSO_LENGTH: f32 = 0.26;
 /// the acromion (as for [`TORSO_LENGTH`]), so shoulder and elbow centres are
 /// about 0.16 H apart. Skeleton sources agree: the CMU rigs, MSR Action3D's
 /// and UTKinect's Kinect skeletons put the elbow 25-27 cm from the
-/// shoulder. Used where no T-pose measured the arm (a start from standing);
-/// a T-pose measures the whole arm and keeps the table's split, which
-/// measured better there (`benches/BENCHMARKS.md`, session 15).
+/// shoulder. It is the average adult's split of the arm: a start from
+/// standing uses it as it is, a T-pose scales shoulder width, upper arm and
+/// forearm together (a straight arm cannot show where its joints lie) and
+/// keeps the split (`benches/BENCHMARKS.md`, sessions 15 and 19).
 pub const UPPER_ARM_FROM_JOINT_CENTRE: f32 = 0.86;
 
 /// The height (metres) the tracker assumes before a frame gives one. A

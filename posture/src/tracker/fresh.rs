@@ -11,7 +11,7 @@ use super::policy::standing_beats_tpose;
 use super::search::{Found, Reach, Searcher, Stage};
 use super::size::BodySize;
 use super::{tpose_angles, TrackStatus};
-use crate::anthropometry::{SPINE_RADIUS, UPPER_ARM_FROM_JOINT_CENTRE};
+use crate::anthropometry::SPINE_RADIUS;
 use crate::body::{N_ANGLES, N_LENGTHS};
 use crate::fitness::Evidence;
 use crate::Error;
@@ -82,13 +82,8 @@ fn shows_shoulder_width(up: Vec3, ev: &Evidence, centroid: Vec3) -> bool {
 }
 
 /// The length scales of a start from standing, where no T-pose measured
-/// the body: an average adult's, the upper arm from the shoulder joint's
-/// centre ([`UPPER_ARM_FROM_JOINT_CENTRE`]).
-fn standing_scales() -> [f32; N_LENGTHS] {
-    let mut s = [1.0; N_LENGTHS];
-    s[2] = UPPER_ARM_FROM_JOINT_CENTRE;
-    s
-}
+/// the body: an average adult's (the base lengths of [`BodySize`]).
+const AVERAGE_ADULT: [f32; N_LENGTHS] = [1.0; N_LENGTHS];
 
 impl Searcher<'_> {
     /// The paper's initial step from `memory` (whose size is the person's):
@@ -100,7 +95,7 @@ impl Searcher<'_> {
         let root = root_guess(&memory.size, centroid);
         if !self.engine.params.tpose_init {
             let m = Memory {
-                scales: Some(standing_scales()),
+                scales: Some(AVERAGE_ADULT),
                 eager_lengths: EAGER_FRAMES,
                 ..memory.clone()
             };
@@ -113,7 +108,8 @@ impl Searcher<'_> {
         // lengths are searched in groups that a T-pose can tell apart: a
         // standing T-pose cannot say where along the straight trunk-and-leg
         // line the hip joint lies, so torso, thigh and shank share one
-        // scale (and so do upper arm and forearm).
+        // scale (and so do shoulder width, upper arm and forearm, along the
+        // straight arm).
         let mut free = root_entries();
         for group in LENGTH_GROUPS {
             free.push(group.iter().map(|&l| SCALES + l).collect());
@@ -163,7 +159,7 @@ impl Searcher<'_> {
         centroid: Vec3,
     ) -> Result<Candidate, Error> {
         let m = Memory {
-            scales: Some(standing_scales()),
+            scales: Some(AVERAGE_ADULT),
             eager_lengths: EAGER_FRAMES,
             ..memory.clone()
         };

@@ -43,9 +43,11 @@ pub(super) const TRUNK_ANGLES: Range<usize> =
     HumanModel::NECK_ANGLES.start..HumanModel::TORSO_ANGLES.end;
 
 /// Length slots that share one scale in the initial step: head (l1),
-/// shoulder width (l2), arm (l3, l4), torso and legs (l5, l7, l8), hip width
-/// (l6).
-pub(super) const LENGTH_GROUPS: [&[usize]; 5] = [&[0], &[1], &[2, 3], &[4, 6, 7], &[5]];
+/// shoulders and arm (l2, l3, l4: a straight arm out to the side shows its
+/// reach, not where along it the shoulder and elbow joints lie; alone, the
+/// shoulders came out 4 cm narrow and the upper arm as much too long),
+/// torso and legs (l5, l7, l8), hip width (l6).
+pub(super) const LENGTH_GROUPS: [&[usize]; 4] = [&[0], &[1, 2, 3], &[4, 6, 7], &[5]];
 
 /// What an entry of a full parameter vector is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -1,8 +1,8 @@
 //! Measuring the link lengths while tracking. The initial step fits one
 //! scale to torso, thigh and shank together, because a standing T-pose
 //! cannot show where along the straight trunk-and-leg line the hip joint
-//! lies, and one to upper arm and forearm; without a T-pose the lengths are
-//! an average adult's. Sources put these joints in different places (a
+//! lies, and one to shoulder width, upper arm and forearm, along the
+//! straight arm; without a T-pose the lengths are an average adult's. Sources put these joints in different places (a
 //! Kinect tracker's hips sit 10 cm higher on the trunk than a motion-capture
 //! rig's), and bodies differ. Frames where a hip, knee or elbow bends show
 //! the joint: every [`super::TrackerParams::length_every`] tracked frames, a

@@ -8,6 +8,7 @@ use crate::body::N_LENGTHS;
 pub(super) use crate::anthropometry::DEFAULT_HEIGHT;
 use crate::anthropometry::{
     HEIGHT_RANGE as HEIGHTS, HIP_HALF_WIDTH, SHOULDER_HALF_WIDTH, TORSO_LENGTH,
+    UPPER_ARM_FROM_JOINT_CENTRE,
 };
 
 /// A body height and the base link lengths for it: the length scales of
@@ -17,7 +18,7 @@ pub(super) struct BodySize {
     /// Metres, within [`HEIGHTS`].
     pub height: f32,
     /// Average-adult lengths `l1..l8` for the height (metres), with
-    /// joint-centre widths and torso (see the constants).
+    /// joint-centre widths, torso and upper arm (see the constants).
     pub base_lengths: [f32; N_LENGTHS],
 }
 
@@ -30,9 +31,10 @@ impl BodySize {
         for i in 0..N_LENGTHS {
             base_lengths[i] = l[i] as f32;
         }
-        // Joint-centre widths and torso rather than body breadths and
-        // landmark heights (see the constants).
+        // Joint-centre widths, torso and upper arm rather than body
+        // breadths and landmark heights and lengths (see the constants).
         base_lengths[1] = SHOULDER_HALF_WIDTH * height;
+        base_lengths[2] *= UPPER_ARM_FROM_JOINT_CENTRE;
         base_lengths[4] = TORSO_LENGTH * height;
         base_lengths[5] = HIP_HALF_WIDTH * height;
         BodySize {
