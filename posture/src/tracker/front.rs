@@ -17,7 +17,7 @@ use std::f32::consts::PI;
 use glam::Vec3;
 
 use super::layout::Full;
-use super::layout::{swap_arms, swap_legs, HEADING, LIMBS, TRUNK_ANGLES};
+use super::layout::{swap_arms, swap_legs, HEADING, LEGS, LIMBS, TRUNK_ANGLES};
 use super::memory::Candidate;
 use super::policy::{front_is_kept, walks_forwards, Priors};
 use super::search::{facing, Reach, Searcher};
@@ -41,17 +41,30 @@ pub(super) fn faces_camera(full: &Full) -> bool {
 /// what moved a joint forwards now moves it backwards, and what bent the
 /// trunk to its left bends it to its right: the limbs' flexion and
 /// internal rotation, the trunk's and the neck's angles and the root's two
-/// tilts change sign. Elbows and knees bend one way only and keep their
-/// angles; the search after it moves them. (Turning the root and swapping
-/// the sides alone put a stride's forward leg behind: on UTKinect's walks
-/// such a start's refit cost 2-3 times the turned fit it was to replace.)
+/// tilts change sign. (Turning the root and swapping the sides alone put a
+/// stride's forward leg behind: on UTKinect's walks such a start's refit
+/// cost 2-3 times the turned fit it was to replace.)
+///
+/// Elbows and knees bend one way only, so a bent one cannot stay where it
+/// was: it keeps its bend and moves to the other side of the line from the
+/// limb's root to its end joint, which stays. For a limb bent in its
+/// flexion plane with its two links of about one length, that makes the
+/// turned flexion minus the old one plus the knee's bend, or minus the
+/// elbow's (the knee bends the shank back, the elbow the forearm forward).
+/// Without it, the turned start put the shank or forearm of every bent limb
+/// where the bend pointed it the wrong way: the facing refits from it cost
+/// 1.5-2 times the fit turned away on UTKinect's walks and were not kept,
+/// and a walker fitted turned away stayed so for 50 frames and more
+/// (`benches/BENCHMARKS.md`, session 19).
 pub(super) fn turned_about(full: &Full) -> Full {
     let mut out = *full;
     swap_arms(&mut out);
     swap_legs(&mut out);
     out[HEADING] = wrap(wrap(full[HEADING]) + PI);
-    for limb in LIMBS {
-        out[limb[0]] = -out[limb[0]];
+    for (k, limb) in LIMBS.iter().enumerate() {
+        let bend = out[limb[3]];
+        let rebend = if LEGS.contains(&k) { bend } else { -bend };
+        out[limb[0]] = rebend - out[limb[0]];
         out[limb[2]] = -out[limb[2]];
     }
     for i in TRUNK_ANGLES.chain(HEADING + 1..HEADING + 3) {

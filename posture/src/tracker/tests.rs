@@ -508,3 +508,35 @@ fn a_pose_turned_about_keeps_its_joints_where_they_were_with_the_sides_exchanged
     let (f1, _) = search::facing(t.body(), &turned);
     assert!(f0.dot(f1) < -0.999, "{f0} {f1}");
 }
+
+#[test]
+fn a_bent_limb_turned_about_keeps_its_end_and_bends_its_middle_joint_the_other_way() {
+    // A knee and an elbow bent in their flexion planes: after the turn the
+    // ankle and the wrist stay (to the difference of the two links'
+    // lengths), the knee and the elbow move across the line to them, and
+    // the bends are the same.
+    let t = tracker();
+    let mut q = [0.0f32; N_ANGLES];
+    let (leg, arm) = (LIMBS[2], LIMBS[0]);
+    q[leg[0]] = 0.5;
+    q[leg[3]] = 0.8;
+    q[arm[0]] = 0.3;
+    q[arm[3]] = 1.0;
+    let root = [0.0, 0.1, 3.0, 0.2, 0.0, 0.0];
+    let full = full_of(&t, &q, &root);
+    let turned = front::turned_about(&full);
+    let at = |f: &Full| t.engine.points_of(&t.memory.size, f);
+    let (before, after) = (at(&full), at(&turned));
+    let moved = |j: Joint| before[j.index()].distance(after[j.mirrored().index()]);
+    for (end, middle, within) in [
+        (Joint::LeftFoot, Joint::LeftKnee, 0.01),
+        (Joint::LeftHand, Joint::LeftElbow, 0.03),
+    ] {
+        let (e, m) = (moved(end), moved(middle));
+        assert!(e < within, "{end:?} moved {e} m");
+        assert!(m > 0.1, "{middle:?} moved only {m} m");
+    }
+    let mirrored = |limb: usize| LIMBS[[1, 0, 3, 2][limb]];
+    assert_eq!(turned[mirrored(2)[3]], full[leg[3]]);
+    assert_eq!(turned[mirrored(0)[3]], full[arm[3]]);
+}
