@@ -52,6 +52,9 @@ pub(super) struct Memory {
     /// adult's lengths (no T-pose measured them). Counts down on the frames
     /// measured (good tracked fits).
     pub eager_lengths: usize,
+    /// Frames running whose graph stood taller than the body can (see
+    /// `outgrown.rs`).
+    pub outgrown: usize,
 }
 
 impl Default for Memory {
@@ -71,6 +74,7 @@ impl Default for Memory {
             since_rescue: 0,
             since_lengths: 0,
             eager_lengths: 0,
+            outgrown: 0,
         }
     }
 }

@@ -37,7 +37,8 @@
 //!   standing pose; `predict`: the prediction step and its second opinions.
 //! - `front`: a fit with its back to the camera refitted facing it;
 //!   `lengths`: the body's lengths measured while tracking; `arms` and
-//!   `proposal`: arms refitted where nodes that no link explains propose.
+//!   `proposal`: arms refitted where nodes that no link explains propose;
+//!   `outgrown`: a body too small for its graph, measured afresh.
 //! - `policy`: which candidate is kept, and when a second opinion is due.
 //! - `memory`: what is remembered from frame to frame. Every search reads
 //!   a memory and returns a candidate carrying the memory it would leave;
@@ -55,6 +56,7 @@ mod hips;
 mod layout;
 mod lengths;
 mod memory;
+mod outgrown;
 mod params;
 mod policy;
 mod predict;
@@ -183,6 +185,8 @@ impl Tracker {
                 m.candidate(full, f32::INFINITY, TrackStatus::NoPerson, 0)
             }
             Some(centroid) => {
+                let up = self.engine.body.base() * Vec3::Z;
+                let start = start.counting_outgrown(outgrown::extent(ev, up));
                 let mut search = Searcher {
                     engine: &self.engine,
                     ev,
