@@ -15,7 +15,7 @@
 //! lengths are forgotten, and the next search starts over as the first
 //! frame did, with the height of the cloud. Raised arms reach about 1.25
 //! statures and a jump adds to that for a few frames only, so a body of the
-//! right size does not trip it.
+//! right size does not trip it (`benches/BENCHMARKS.md`, session 19).
 
 use glam::Vec3;
 
@@ -26,7 +26,10 @@ use crate::fitness::Evidence;
 
 /// How much taller than the body's stature the graph must reach (see the
 /// module docs): beyond arms held overhead (fingertips at about 1.25
-/// statures; Drillis & Contini's proportions).
+/// statures, Drillis & Contini's proportions; the graph's nodes lie inside
+/// the cloud). On the suite's T-pose runs the graph's extent is 0.8-1.0
+/// statures and passed 1.1 in single frames only (at most 1.21), while the
+/// body measured a quarter too short reached 1.39.
 pub(super) const OUTGROWN_RATIO: f32 = 1.3;
 
 /// Frames running that the graph must reach that far.
