@@ -540,3 +540,36 @@ fn a_bent_limb_turned_about_keeps_its_end_and_bends_its_middle_joint_the_other_w
     assert_eq!(turned[mirrored(2)[3]], full[leg[3]]);
     assert_eq!(turned[mirrored(0)[3]], full[arm[3]]);
 }
+
+#[test]
+fn a_body_too_small_for_its_graph_is_measured_afresh() {
+    // A person of average size standing, tracked with a body measured 0.6
+    // as long: the trunk and legs stay short until the graph has stood
+    // taller than the body can for enough frames, then they are measured
+    // again from that frame.
+    let full_size = tracker();
+    let standing = full_size.memory.standing(Vec3::new(0.0, 0.1, 3.0));
+    let ev = evidence_of_full(&full_size, &standing);
+    let mut t = tracker();
+    let (q, root) = pose();
+    t.set_pose(&q, &root).expect("finite pose");
+    t.memory.scales = Some([0.6; crate::body::N_LENGTHS]);
+    let trunk_and_legs = |t: &Tracker| {
+        let l = t.lengths();
+        l[4] + l[6] + l[7]
+    };
+    let small = trunk_and_legs(&t);
+    let height = Some(full_size.height());
+    for frame in 1..outgrown::OUTGROWN_FRAMES {
+        t.step(&ev, height).expect("a frame");
+        let now = trunk_and_legs(&t);
+        assert!(now < 1.2 * small, "frame {frame}: {now} m against {small}");
+    }
+    t.step(&ev, height).expect("a frame");
+    let measured = trunk_and_legs(&t);
+    let average = trunk_and_legs(&full_size);
+    assert!(
+        measured > 0.85 * average,
+        "measured afresh: {measured} m, an average adult's {average}"
+    );
+}
