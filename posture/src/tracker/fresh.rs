@@ -173,7 +173,12 @@ impl Searcher<'_> {
         } else {
             &INIT_HEADINGS[1..]
         };
-        let found = self.search_headings(&m.size, &standing, &root_entries(), headings)?;
+        let mut found = self.search_headings(&m.size, &standing, &root_entries(), headings)?;
+        let mut m = m;
+        if self.engine.params.hips_from_parting {
+            found.best = self.hips_to_parting(&m.size, &found.best);
+            m.scales = Some(found.best[SCALES..].try_into().unwrap_or(AVERAGE_ADULT));
+        }
         // The limbs start straight down, far from a stride or a swing: the
         // first pass searches each with the initial step's swarm.
         self.refine(

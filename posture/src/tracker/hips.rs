@@ -72,7 +72,8 @@ fn parting(sil: &Silhouette, from: Vec3, to: Vec3) -> Option<f32> {
 }
 
 impl Searcher<'_> {
-    /// `full` (a T-pose fit of the initial step) with its hips raised to
+    /// `full` (a straight standing fit of the initial step: its T-pose,
+    /// or its standing start) with its hips raised to
     /// where the legs part in the silhouette, when they sit below it (see
     /// the module docs); otherwise `full` unchanged.
     pub fn hips_to_parting(&self, size: &BodySize, full: &Full) -> Full {

@@ -176,13 +176,16 @@ pub struct TrackerParams {
     /// joint's centre, [`crate::anthropometry::UPPER_ARM_FROM_JOINT_CENTRE`])
     /// and the search starts from standing.
     pub tpose_init: bool,
-    /// In the initial step's T-pose, raise hip joints that sit below where
-    /// the legs part in the silhouette (plus the model's pelvis), trading
-    /// torso for thigh. A straight standing body alone cannot place the
-    /// hips along the trunk-and-leg line; feet apart can. Not in the
-    /// standing start, whose lengths are an average adult's and whose root
-    /// alone is fitted: a body fitted sunk there reads as low hips
-    /// (measured: CMU 006_15 without a T-pose, 4.6 to 15.6 cm).
+    /// In the initial step (its T-pose, and the standing fit of a start
+    /// without one), raise hip joints that sit below where the legs part in
+    /// the silhouette (plus the model's pelvis), trading torso for thigh. A
+    /// straight standing body alone cannot place the hips along the
+    /// trunk-and-leg line; feet apart can. In the standing start this once
+    /// read a body fitted sunk as low hips (session 17's tracker: CMU 006_15
+    /// without a T-pose, 4.6 to 15.6 cm); on session 19's it no longer
+    /// does (4.1-8.6 cm over four seeds, as without it) and moves MSR
+    /// Action3D's Kinect hips up: 7.55 to 7.11 cm without a T-pose
+    /// (`benches/BENCHMARKS.md`, session 19).
     pub hips_from_parting: bool,
     /// Seed of the tracker's random numbers.
     pub seed: u64,
