@@ -151,14 +151,16 @@ impl Searcher<'_> {
     /// memory after it): the first frame may show no T-pose (a recording
     /// that starts mid-motion), and a T-pose fitted to a person with the
     /// arms down turns side-on, hiding the arms in depth. So a standing
-    /// pose with an average adult's proportions at `root`.
+    /// pose with an average adult's proportions at `root`, its hips raised
+    /// to where the legs part ([`Searcher::hips_to_parting`], when
+    /// [`super::TrackerParams::hips_from_parting`]).
     fn standing_start(
         &mut self,
         memory: &Memory,
         root: Vec3,
         centroid: Vec3,
     ) -> Result<Candidate, Error> {
-        let m = Memory {
+        let mut m = Memory {
             scales: Some(AVERAGE_ADULT),
             eager_lengths: EAGER_FRAMES,
             ..memory.clone()
@@ -174,7 +176,6 @@ impl Searcher<'_> {
             &INIT_HEADINGS[1..]
         };
         let mut found = self.search_headings(&m.size, &standing, &root_entries(), headings)?;
-        let mut m = m;
         if self.engine.params.hips_from_parting {
             found.best = self.hips_to_parting(&m.size, &found.best);
             m.scales = Some(found.best[SCALES..].try_into().unwrap_or(AVERAGE_ADULT));
