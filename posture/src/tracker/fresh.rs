@@ -4,7 +4,7 @@
 
 use glam::Vec3;
 
-use super::layout::{root_entries, Full, HEADING, LENGTH_GROUPS, SCALES};
+use super::layout::{root_entries, scales_of, Full, HEADING, LENGTH_GROUPS, SCALES};
 use super::lengths::EAGER_FRAMES;
 use super::memory::{Candidate, Memory};
 use super::policy::standing_beats_tpose;
@@ -119,7 +119,7 @@ impl Searcher<'_> {
             found.best = self.hips_to_parting(&memory.size, &found.best);
         }
         let m = Memory {
-            scales: Some(found.best[SCALES..].try_into().unwrap_or([1.0; N_LENGTHS])),
+            scales: Some(scales_of(&found.best)),
             ..memory.clone()
         };
         // Then the angles and root with the lengths fixed.
@@ -178,7 +178,7 @@ impl Searcher<'_> {
         let mut found = self.search_headings(&m.size, &standing, &root_entries(), headings)?;
         if self.engine.params.hips_from_parting {
             found.best = self.hips_to_parting(&m.size, &found.best);
-            m.scales = Some(found.best[SCALES..].try_into().unwrap_or(AVERAGE_ADULT));
+            m.scales = Some(scales_of(&found.best));
         }
         // The limbs start straight down, far from a stride or a swing: the
         // first pass searches each with the initial step's swarm.

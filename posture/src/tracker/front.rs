@@ -122,10 +122,10 @@ impl Searcher<'_> {
         Ok(kept)
     }
 
-    /// `fit` turned about ([`turned_about`]) and refitted there by a staged
-    /// search that is wide in every limb (the turn keeps the joints, but a
-    /// bent elbow or knee now bends the wrong way): the start of every
-    /// front-for-back refit. Its evaluations are the refit's alone.
+    /// `fit` turned about ([`turned_about`]: the joints kept where a bend
+    /// allows) and refitted there by a staged search that is wide in every
+    /// limb: the start of every front-for-back refit. Its evaluations are
+    /// the refit's alone.
     pub(super) fn refit_turned_about(
         &mut self,
         fit: &Candidate,

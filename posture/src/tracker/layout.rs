@@ -102,6 +102,11 @@ pub(super) fn split(
     (q, root, l)
 }
 
+/// The length scales of a full parameter vector.
+pub(super) fn scales_of(full: &Full) -> [f32; N_LENGTHS] {
+    std::array::from_fn(|i| full[SCALES + i])
+}
+
 /// A standing pose (all angles zero, upright) at `root_pos` with the length
 /// scales `scales`.
 pub(super) fn standing(root_pos: Vec3, scales: &[f32; N_LENGTHS]) -> Full {

@@ -14,7 +14,7 @@
 //! start without a T-pose (an average adult's lengths) they are measured
 //! every frame for [`EAGER_FRAMES`] tracked frames.
 
-use super::layout::{singles, Full, ROOT, SCALES};
+use super::layout::{scales_of, singles, Full, ROOT, SCALES};
 use super::memory::Candidate;
 use super::policy::improves;
 use super::search::{Searcher, Stage};
@@ -100,8 +100,7 @@ impl Searcher<'_> {
             return Ok(fit);
         }
         let mut memory = fit.memory.clone();
-        let mut scales = [0.0; N_LENGTHS];
-        scales.copy_from_slice(&stepped[SCALES..]);
+        let scales = scales_of(&stepped);
         memory.scales = Some(scales);
         let mut kept = self.adopt(&memory, stepped, c, TrackStatus::Tracked, evaluations);
         kept.memory.prev2 = fit.memory.prev2.map(|mut p2| {

@@ -93,9 +93,9 @@ impl Searcher<'_> {
 
     /// Keeps the walking direction of tracked frames; a person walking
     /// backwards (see [`super::TrackerParams::walk_flip_distance`]) is
-    /// refitted from its pose turned about ([`Searcher::refit_turned_about`]: the joints
-    /// kept, front and back exchanged), and the turned fit kept unless it costs
-    /// clearly more ([`super::policy::WALK_FLIP_COST_RATIO`]); a fit that
+    /// refitted from its pose turned about
+    /// ([`Searcher::refit_turned_about`]: the joints kept, front and back
+    /// exchanged), and the turned fit kept unless it costs clearly more ([`super::policy::WALK_FLIP_COST_RATIO`]); a fit that
     /// faces the camera is turned away only when the turned fit costs less
     /// (the priors disagree, [`super::policy::Priors`]).
     fn turn_if_walking_backwards(&mut self, mut fit: Candidate) -> Result<Candidate, Error> {
