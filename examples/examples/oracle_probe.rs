@@ -15,16 +15,20 @@
 //! fitness would accept a better answer than the tracker finds: the search
 //! is what limits. Prints one line with the means over the scored frames
 //! (cost, then mean joint error in cm) and with `--verbose` one line a frame.
+//! With `--terms`, also the tracked and the near-truth pose's cost term by
+//! term ([`posture::Tracker::terms`]: data, weighted coverage, collision,
+//! stance), which says what makes the fitness prefer one of them.
 //!
 //! ```text
 //! cargo run --release -p posture-examples --example oracle_probe -- \
-//!     <sequence-dir> [--skip 30] [--seed N] [--verbose]
+//!     <sequence-dir> [--skip 30] [--seed N] [--verbose] [--terms]
 //! ```
 
 use std::path::Path;
 use std::process::ExitCode;
 
 use posture::body::{N_ANGLES, N_ROOT};
+use posture::fitness::ReferenceTerms;
 use posture::{Joint, JointSet, Pipeline, PipelineParams, Sequence, TrackStatus, Tracker};
 
 /// Rounds of the pattern search that fits a pose to the true joints.
@@ -101,6 +105,19 @@ struct Sums {
     /// Per pose coordinate, the summed absolute difference between the
     /// tracked pose and the near-truth optimum (radians, metres).
     gap: [f64; N_ANGLES + N_ROOT],
+    /// With `--terms`: the tracked and the near-truth pose's summed terms
+    /// (data, weighted coverage, collision, stance).
+    terms: [[f64; 4]; 2],
+}
+
+/// A pose's terms as data, weighted coverage, collision, stance.
+fn term_parts(t: &ReferenceTerms) -> [f32; 4] {
+    [
+        t.data,
+        t.coverage_weight * t.coverage,
+        t.collision,
+        t.stance,
+    ]
 }
 
 /// Compares the tracked pose's cost with the cost near the truth.
@@ -112,6 +129,9 @@ struct Cli {
     /// Seed of the tracker.
     #[arg(long)]
     seed: Option<u64>,
+    /// Also compare the tracked and the near-truth pose term by term.
+    #[arg(long)]
+    terms: bool,
 }
 
 fn run() -> Result<(), String> {
@@ -161,6 +181,31 @@ fn run() -> Result<(), String> {
             sums.cost[k] += f64::from(costs[k]);
             sums.err[k] += f64::from(errs[k]);
         }
+        if cli.terms {
+            let parts = [
+                term_parts(
+                    &probe
+                        .terms(ev, &tracked.0, &tracked.1)
+                        .map_err(|e| e.to_string())?,
+                ),
+                term_parts(
+                    &probe
+                        .terms(ev, &near.angles, &near.root)
+                        .map_err(|e| e.to_string())?,
+                ),
+            ];
+            for (sum, part) in sums.terms.iter_mut().zip(&parts) {
+                for (s, p) in sum.iter_mut().zip(part) {
+                    *s += f64::from(*p);
+                }
+            }
+            if verbose {
+                eprintln!(
+                    "frame {i} terms tracked {:.4?} near_truth {:.4?}",
+                    parts[0], parts[1]
+                );
+            }
+        }
         if verbose {
             eprintln!(
                 "frame {i} tracked {:.4} {:.1} truth {:.4} {:.1} near_truth {:.4} {:.1}",
@@ -207,6 +252,22 @@ fn run() -> Result<(), String> {
         gaps[..N_ANGLES].join(" "),
         gaps[N_ANGLES..].join(" ")
     );
+    if cli.terms {
+        let means = |t: &[f64; 4]| {
+            format!(
+                "{:.4} {:.4} {:.4} {:.4}",
+                m(t[0]),
+                m(t[1]),
+                m(t[2]),
+                m(t[3])
+            )
+        };
+        println!(
+            "terms (data coverage collision stance): tracked {} | near_truth {}",
+            means(&sums.terms[0]),
+            means(&sums.terms[1])
+        );
+    }
     Ok(())
 }
 

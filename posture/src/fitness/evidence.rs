@@ -21,6 +21,8 @@ pub struct Evidence {
     /// blocks (the padding scores nothing).
     pub(crate) block_weights: Vec<f32>,
     pub(crate) pos: Vec<u32>,
+    /// Each node's number of edges, in the order given.
+    degrees: Vec<usize>,
     pub(crate) blocks: Vec<Block>,
     pub(crate) weight_sum: f32,
     pub(crate) silhouette: Silhouette,
@@ -74,6 +76,7 @@ impl Evidence {
             zs: gather(&|i| nodes[i].z, Some(FAR)),
             block_weights,
             pos,
+            degrees: degrees.to_vec(),
             blocks,
             weight_sum,
             silhouette: silhouette.unwrap_or_default(),
@@ -111,6 +114,36 @@ impl Evidence {
     /// Length of the stored (block-padded) coordinate arrays.
     pub(crate) fn stored_len(&self) -> usize {
         self.xs.len()
+    }
+
+    /// Each node's number of edges (in the order given to
+    /// [`Evidence::new`]).
+    #[must_use]
+    pub fn degrees(&self) -> &[usize] {
+        &self.degrees
+    }
+
+    /// The person's silhouette, if the evidence has one.
+    #[must_use]
+    pub fn silhouette(&self) -> Option<&Silhouette> {
+        self.silhouette
+            .projection
+            .is_some()
+            .then_some(&self.silhouette)
+    }
+
+    /// The evidence as the plain reference fitness reads it
+    /// ([`super::reference_terms`]), its nodes in the order given to
+    /// [`Evidence::new`] gathered into `nodes`.
+    pub fn reference<'a>(&'a self, nodes: &'a mut Vec<Vec3>) -> super::ReferenceEvidence<'a> {
+        nodes.clear();
+        nodes.extend((0..self.node_count()).map(|i| self.node(i)));
+        super::ReferenceEvidence {
+            nodes,
+            degrees: &self.degrees,
+            silhouette: self.silhouette(),
+            ground: self.ground,
+        }
     }
 
     /// The position of node `i` (in the order given to [`Evidence::new`]).

@@ -70,7 +70,7 @@ use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;
 
 use crate::body::{BodyModel, N_ANGLES, N_LENGTHS, N_ROOT};
-use crate::fitness::{Evidence, Silhouette};
+use crate::fitness::{reference_terms, Evidence, ReferenceTerms, Silhouette};
 use crate::{Error, Plane};
 use layout::split;
 use memory::{Candidate, Memory};
@@ -296,6 +296,34 @@ impl Tracker {
     ) -> Result<f32, Error> {
         let full = self.memory.pose_vector(angles, root)?;
         Ok(self.engine.fitness_of(ev, &self.memory.size, &full))
+    }
+
+    /// The fitness of a pose (as [`Tracker::score`]) term by term, by the
+    /// plain reference fitness ([`crate::fitness::reference_terms`]): which
+    /// terms make one pose cheaper than another. Its total agrees with
+    /// [`Tracker::score`] within [`crate::fitness::DATA_TOLERANCE`] and
+    /// the weighted [`crate::fitness::COVERAGE_TOLERANCE`].
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] for a NaN or infinite angle or root entry.
+    pub fn terms(
+        &self,
+        ev: &Evidence,
+        angles: &[f32; N_ANGLES],
+        root: &[f32; N_ROOT],
+    ) -> Result<ReferenceTerms, Error> {
+        let full = self.memory.pose_vector(angles, root)?;
+        let size = &self.memory.size;
+        let points = self.engine.points_of(size, &full);
+        let mut nodes = Vec::new();
+        let e = &self.engine;
+        Ok(reference_terms(
+            &e.params.fitness,
+            &e.body,
+            size.height,
+            &points,
+            &ev.reference(&mut nodes),
+        ))
     }
 
     /// The prediction step's staged local search (trunk, then each limb,

@@ -49,6 +49,14 @@ fn evidence_of(t: &Tracker, q: &[f32; N_ANGLES], root: &[f32; N_ROOT]) -> Eviden
 /// Nodes spread along the links of a full parameter vector (every link,
 /// four apiece).
 fn evidence_of_full(t: &Tracker, full: &Full) -> Evidence {
+    let nodes = link_nodes(t, full);
+    let degrees = vec![2; nodes.len()];
+    t.evidence(&nodes, &degrees, None, None)
+        .expect("finite nodes")
+}
+
+/// Four nodes along each link of a full parameter vector.
+fn link_nodes(t: &Tracker, full: &Full) -> Vec<Vec3> {
     let points = t.engine.points_of(&t.memory.size, full);
     let mut nodes = Vec::new();
     for l in t.body().links() {
@@ -56,9 +64,7 @@ fn evidence_of_full(t: &Tracker, full: &Full) -> Evidence {
             nodes.push(points[l.from].lerp(points[l.to], k as f32 / 4.0));
         }
     }
-    let degrees = vec![2; nodes.len()];
-    t.evidence(&nodes, &degrees, None, None)
-        .expect("finite nodes")
+    nodes
 }
 
 /// A tracked candidate of `full` against `ev` in `t`'s memory, its cost
@@ -572,4 +578,39 @@ fn a_body_too_small_for_its_graph_is_measured_afresh() {
         measured > 0.85 * average,
         "measured afresh: {measured} m, an average adult's {average}"
     );
+}
+
+#[test]
+fn a_poses_terms_add_up_to_its_score_and_say_what_a_moved_arm_costs() {
+    let (t, _) = posed();
+    let (q, root) = pose();
+    let full = full_of(&t, &q, &root);
+    let nodes = link_nodes(&t, &full);
+    let degrees: Vec<usize> = (0..nodes.len()).map(|i| 1 + i % 3).collect();
+    let floor =
+        crate::Plane::from_point_normal(Vec3::new(0.0, 1.0, 3.0), Vec3::NEG_Y).expect("a floor");
+    let sil = silhouette_of(&t, &full);
+    let ev = t
+        .evidence(&nodes, &degrees, Some(sil), Some(floor))
+        .expect("finite nodes");
+    let mut moved = q;
+    moved[LIMBS[1][0]] = 1.4;
+    let mut terms = Vec::new();
+    for angles in [q, moved] {
+        let parts = t.terms(&ev, &angles, &root).expect("finite pose");
+        let score = t.score(&ev, &angles, &root).expect("finite pose");
+        let tolerance = crate::fitness::DATA_TOLERANCE
+            + parts.coverage_weight * crate::fitness::COVERAGE_TOLERANCE
+            + 1e-5;
+        assert!(
+            (parts.total() - score).abs() <= tolerance,
+            "terms {parts:?} total {} against the score {score}",
+            parts.total()
+        );
+        terms.push(parts);
+    }
+    // The arm swung forward leaves its nodes and the silhouette.
+    assert!(terms[1].data > terms[0].data, "{terms:?}");
+    assert!(terms[1].coverage > terms[0].coverage, "{terms:?}");
+    assert_eq!(terms[1].collision, terms[0].collision);
 }
