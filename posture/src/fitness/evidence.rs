@@ -160,6 +160,16 @@ impl Evidence {
         Vec3::new(self.xs[k], self.ys[k], self.zs[k])
     }
 
+    /// The lowest and highest of the nodes' positions along `dir` (their
+    /// dot products with it); infinities without nodes.
+    pub(crate) fn span_along(&self, dir: Vec3) -> (f32, f32) {
+        (0..self.node_count())
+            .map(|i| self.node(i).dot(dir))
+            .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), h| {
+                (lo.min(h), hi.max(h))
+            })
+    }
+
     /// The centroid of the nodes (ERRATA 17: it seeds the root position).
     #[must_use]
     pub fn centroid(&self) -> Option<Vec3> {

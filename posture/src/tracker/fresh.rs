@@ -63,11 +63,7 @@ fn shows_shoulder_width(up: Vec3, ev: &Evidence, centroid: Vec3) -> bool {
         .normalize_or(Vec3::X);
     let n = ev.node_count();
     let heights: Vec<f32> = (0..n).map(|i| ev.node(i).dot(up)).collect();
-    let (lo, hi) = heights
-        .iter()
-        .fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), &h| {
-            (a.min(h), b.max(h))
-        });
+    let (lo, hi) = ev.span_along(up);
     let tall = hi - lo;
     let mut xs: Vec<f32> = (0..n)
         .filter(|&i| (lo + 0.55 * tall..lo + 0.85 * tall).contains(&heights[i]))

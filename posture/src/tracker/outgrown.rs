@@ -51,9 +51,7 @@ pub(super) fn stature(size: &BodySize, scales: &[f32; N_LENGTHS]) -> f32 {
 
 /// The extent of the graph's nodes along `up` (metres); 0 without nodes.
 pub(super) fn extent(ev: &Evidence, up: Vec3) -> f32 {
-    let (lo, hi) = (0..ev.node_count())
-        .map(|i| ev.node(i).dot(up))
-        .fold((f32::MAX, f32::MIN), |(lo, hi), h| (lo.min(h), hi.max(h)));
+    let (lo, hi) = ev.span_along(up);
     (hi - lo).max(0.0)
 }
 
