@@ -35,6 +35,10 @@ const NAMES: &[(&str, &str)] = &[
         "prediction_starts",
         "1: from the velocity prediction; 2: also from the previous pose",
     ),
+    (
+        "centroid_start",
+        "the previous-pose start follows the nodes' centroid (0 or 1)",
+    ),
     ("angle_spread_deg", "search spread of each angle"),
     ("rotation_spread_deg", "search spread of the root rotations"),
     (
@@ -106,6 +110,7 @@ fn set(p: &mut PipelineParams, name: &str, value: &str) -> Result<(), String> {
                 _ => return Err(format!("leg_swap={value}: 0, 1, true or false")),
             }
         }
+        "centroid_start" => t.centroid_start = u()? != 0,
         "angle_spread_deg" => t.angle_spread_deg = f()?,
         "rotation_spread_deg" => t.rotation_spread_deg = f()?,
         "translation_spread" => t.translation_spread = f()?,

@@ -55,6 +55,10 @@ pub(super) struct Memory {
     /// Frames running whose graph stood taller than the body can (see
     /// `outgrown.rs`).
     pub outgrown: usize,
+    /// The nodes' centroid of the last frame, when it showed a person (the
+    /// shift of the constant-position start, see
+    /// [`super::TrackerParams::centroid_start`]).
+    pub centroid: Option<Vec3>,
 }
 
 impl Default for Memory {
@@ -75,6 +79,7 @@ impl Default for Memory {
             since_lengths: 0,
             eager_lengths: 0,
             outgrown: 0,
+            centroid: None,
         }
     }
 }

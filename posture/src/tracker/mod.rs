@@ -11,7 +11,8 @@
 //! standing pose with an average adult's proportions and keeps it if that
 //! explains the frame clearly better; the
 //! prediction centre extrapolates the last two frames
-//! (damped constant velocity); each frame is searched in stages (root, trunk
+//! (damped constant velocity), and a second start moves the last pose as
+//! the nodes' centroid moved since the last frame; each frame is searched in stages (root, trunk
 //! and head, then each limb) and the stages run twice; a weak Gaussian prior
 //! on the change from the prediction keeps poses the fitness cannot tell
 //! apart from wandering; each predicted frame the legs are also refitted
@@ -178,7 +179,7 @@ impl Tracker {
         let person = ev
             .centroid()
             .filter(|_| ev.node_count() >= self.engine.params.min_nodes);
-        let kept = match person {
+        let mut kept = match person {
             None => {
                 let m = start.without_person();
                 let full = m.prev.unwrap_or_else(|| m.standing(Vec3::ZERO));
@@ -217,6 +218,7 @@ impl Tracker {
                 }
             }
         };
+        kept.memory.centroid = person;
         Ok(self.commit(ev, kept))
     }
 

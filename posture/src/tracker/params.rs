@@ -86,7 +86,8 @@ pub struct TrackerParams {
     /// Starting points of the prediction step's search: 1 searches from the
     /// constant-velocity prediction only (`velocity_damping`); 2 (the
     /// default) also searches, from the same state, from the previous pose
-    /// (constant position) and keeps the fit that costs less: two motion
+    /// (constant position, moved with the nodes' centroid: see
+    /// [`TrackerParams::centroid_start`]) and keeps the fit that costs less: two motion
     /// models, as in multiple-model trackers (Blom & Bar-Shalom 1988), for
     /// a body that keeps moving and one that stops or turns back, where a
     /// single local search stays in the basin its prediction fell into: the
@@ -94,6 +95,14 @@ pub struct TrackerParams {
     /// `benches/BENCHMARKS.md`, sessions 6-7). Each start costs a frame's
     /// search; the default swarms are sized for two.
     pub prediction_starts: usize,
+    /// The constant-position start of the prediction step (see
+    /// [`TrackerParams::prediction_starts`]) moves the last pose as the
+    /// nodes' centroid moved since the last frame, rather than holding it
+    /// where it was. The centroid of the new frame says where the body went
+    /// before any search: at low frame rates a walking person moves 15-20
+    /// cm between frames (7.5 fps), more than the damped velocity predicts
+    /// and more than one search recovers. `false` holds the last pose.
+    pub centroid_start: bool,
     /// Each predicted frame (the prediction step), also refit both legs
     /// starting from the kept fit with the left and right legs' angles
     /// exchanged, and keep that when it costs less. Where the legs pass
@@ -217,6 +226,7 @@ impl Default for TrackerParams {
             heading_memory: 30,
             refine_passes: 2,
             prediction_starts: 2,
+            centroid_start: true,
             leg_swap: true,
             arm_proposals: true,
             arm_rescue_every: 3,

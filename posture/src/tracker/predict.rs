@@ -1,5 +1,6 @@
 //! The prediction step of a tracked person (the paper's section 4): the
-//! staged search from the predicted pose (and from the last pose), the
+//! staged search from the predicted pose (and from the last pose moved
+//! with the nodes' centroid), the
 //! leg-swap refit, the polish, then the second opinions: a fresh search
 //! for a poor fit, and a search turned about for a person walking
 //! backwards.
@@ -7,7 +8,7 @@
 use glam::Vec3;
 
 use super::front::faces_camera;
-use super::layout::{Full, SCALES};
+use super::layout::{Full, ROOT, SCALES};
 use super::memory::{Candidate, Memory};
 use super::policy::{cheaper_start, check_cost, turned_is_kept, walks_backwards, Priors};
 use super::search::{facing, Reach, Searcher};
@@ -15,25 +16,37 @@ use super::TrackStatus;
 use crate::Error;
 
 impl Searcher<'_> {
-    /// The prediction centre of `memory`: its last pose, plus
+    /// The two starts of the prediction step for a frame whose nodes'
+    /// centroid is `centroid`: the last pose of `memory` plus
     /// [`super::TrackerParams::velocity_damping`] of the change from the
-    /// pose before (damped constant velocity); and the last pose.
-    fn prediction(&self, memory: &Memory) -> (Full, Full) {
+    /// pose before (damped constant velocity); and the last pose, moved by
+    /// the centroid's shift since the last frame when
+    /// [`super::TrackerParams::centroid_start`] is on and the last frame
+    /// showed the person (constant position, else).
+    pub(super) fn prediction(&self, memory: &Memory, centroid: Vec3) -> (Full, Full) {
+        let params = &self.engine.params;
         let prev = memory.prev.unwrap_or_else(|| memory.standing(Vec3::ZERO));
         let mut centre = prev;
         if let Some(p2) = memory.prev2 {
             for i in 0..SCALES {
-                centre[i] += self.engine.params.velocity_damping * (prev[i] - p2[i]);
+                centre[i] += params.velocity_damping * (prev[i] - p2[i]);
             }
         }
-        (centre, prev)
+        let mut moved = prev;
+        if let Some(before) = memory.centroid.filter(|_| params.centroid_start) {
+            let shift = centroid - before;
+            for (k, d) in shift.to_array().into_iter().enumerate() {
+                moved[ROOT + k] += d;
+            }
+        }
+        (centre, moved)
     }
 
     /// Fits a frame of a tracked person from `memory` (`centroid` the
     /// nodes' centroid).
     pub fn predict(&mut self, memory: &Memory, centroid: Vec3) -> Result<Candidate, Error> {
         let params = &self.engine.params;
-        let (centre, prev) = self.prediction(memory);
+        let (centre, prev) = self.prediction(memory, centroid);
         let mut fit = self.refine(memory, centre, 0, TrackStatus::Tracked, Reach::Near)?;
         if params.prediction_starts > 1 && centre != prev {
             // The constant-position start, searched from the same memory;

@@ -4,7 +4,7 @@
 
 use pso::{Bounds, Problem};
 
-use super::layout::{singles, Full, LIMBS, SCALES};
+use super::layout::{singles, Full, LIMBS, ROOT, SCALES};
 use super::problem::{MotionPrior, PoseProblem};
 use super::*;
 use crate::Joint;
@@ -613,4 +613,62 @@ fn a_poses_terms_add_up_to_its_score_and_say_what_a_moved_arm_costs() {
     assert!(terms[1].data > terms[0].data, "{terms:?}");
     assert!(terms[1].coverage > terms[0].coverage, "{terms:?}");
     assert_eq!(terms[1].collision, terms[0].collision);
+}
+
+#[test]
+fn the_previous_pose_start_follows_the_nodes_centroid() {
+    let (mut t, ev) = posed();
+    t.step(&ev, None).expect("a frame");
+    let before = ev.centroid().expect("nodes");
+    assert_eq!(t.memory.centroid, Some(before));
+    let prev = t.memory.prev.expect("a last pose");
+    // The body 20 cm to the side and 10 cm further away: its nodes'
+    // centroid moves with it.
+    let mut moved_full = prev;
+    let shift = Vec3::new(0.2, 0.0, 0.1);
+    for (k, d) in shift.to_array().into_iter().enumerate() {
+        moved_full[ROOT + k] += d;
+    }
+    let moved_ev = evidence_of_full(&t, &moved_full);
+    let now = moved_ev.centroid().expect("nodes");
+    let at_prev = evidence_of_full(&t, &prev).centroid().expect("nodes");
+    assert!((now - at_prev - shift).length() < 1e-4, "{now} {at_prev}");
+    let starts = |t: &mut Tracker| {
+        let search = Searcher {
+            engine: &t.engine,
+            ev: &moved_ev,
+            rng: &mut t.rng,
+        };
+        search.prediction(&t.memory, now)
+    };
+    let (_, start) = starts(&mut t);
+    assert_eq!(
+        start[..ROOT],
+        prev[..ROOT],
+        "the angles are the last pose's"
+    );
+    let followed = (now - before).to_array();
+    for k in 0..3 {
+        assert!(
+            (start[ROOT + k] - prev[ROOT + k] - followed[k]).abs() < 1e-5,
+            "{k}"
+        );
+    }
+    assert_eq!(start[ROOT + 3..], prev[ROOT + 3..], "the rotations too");
+    // Held where it was with the setting off.
+    let mut held = Tracker::new(
+        TrackerParams {
+            centroid_start: false,
+            ..quick()
+        },
+        Vec3::NEG_Y,
+    )
+    .expect("valid settings");
+    held.memory = t.memory.clone();
+    assert_eq!(starts(&mut held).1, prev);
+    // A frame without a person leaves no centroid to follow.
+    let empty = t.evidence(&[], &[], None, None).expect("no nodes");
+    t.step(&empty, None).expect("a frame");
+    assert_eq!(t.memory.centroid, None);
+    assert_eq!(starts(&mut t).1, t.memory.prev.expect("the pose kept"));
 }
