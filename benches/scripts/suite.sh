@@ -13,17 +13,21 @@
 # leaving the view for 60 frames and coming back ("gap"); and every one with
 # the T-pose start on the MakeHuman mesh body instead of the capsules
 # ("mesh": --body mesh, the mesh from $MESH_DIR, default $root/makehuman).
+# The CMU clips are also rendered at the frame rates of the Kinect
+# recordings, 15 fps (MSR Action3D's) and 7.5 fps (UTKinect's), the same
+# motion with fewer frames ("fps15", "fps7.5", T-pose start): what the frame
+# rate alone costs, on motion whose truth is clean.
 # Usage: benches/scripts/suite.sh [out-dir]      (needs ../shared/data)
 # JOBS=N runs N sequences at once (default 2). SUBSET=quick runs a fifth of
-# the sequences; VARIANTS=a,b,.. only those of tpose, notpose, gap and mesh
-# (default all four; VARIANTS=tpose only the T-pose start). BIN=path uses
+# the sequences; VARIANTS=a,b,.. only those of tpose, notpose, gap, mesh,
+# fps15 and fps7.5 (default all; VARIANTS=tpose only the T-pose start). BIN=path uses
 # that posture binary instead of building one.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root="${POSTURE_DATA_DIR:-$(cd .. && pwd)/shared/data}"
 mesh_dir="${MESH_DIR:-$root/makehuman}"
 wanted="${VARIANTS:-all}"
-[ "$wanted" = all ] && wanted=tpose,notpose,gap,mesh
+[ "$wanted" = all ] && wanted=tpose,notpose,gap,mesh,fps15,fps7.5
 want() { case ",$wanted," in *",$1,"*) return 0 ;; *) return 1 ;; esac; }
 out="${1:-target/suite}"
 rm -rf "$out"; mkdir -p "$out"
@@ -73,6 +77,15 @@ while IFS='|' read -r name src file opts; do
     i=$((i + 1))
   fi
   want mesh && echo "$name|$src|$file|$opts --body mesh --mesh-dir $mesh_dir|mesh" >> "$variants"
+  if [ "$src" = cmu ]; then
+    # BVH frames (60 fps) per output frame, and the same motion's length:
+    # the 30-frame T-pose and 300 frames at 30 fps
+    for rate in 15:4 7.5:8; do
+      step=${rate#*:}
+      slow="${opts/--frames 330/--frames $((30 + 600 / step))} --step $step"
+      want "fps${rate%:*}" && echo "$name|$src|$file|$slow|fps${rate%:*}" >> "$variants"
+    done
+  fi
 done < "$cases"
 run_one() {
   IFS='|' read -r name src file opts variant <<<"$1"

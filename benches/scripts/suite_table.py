@@ -5,8 +5,8 @@ Usage: suite_table.py OUT_DIR
 
 Per run: the tracked joints (track/joints.csv) against the rendered truth
 (seq/joints.csv), frames before the T-pose's end (30) not scored in the
-tpose, gap and mesh variants (mesh: the T-pose start on the MakeHuman mesh
-body). A joint of the truth with no estimate counts as a
+tpose, gap, mesh and frame-rate variants (mesh: the T-pose start on the
+MakeHuman mesh body; fps15 and fps7.5: the CMU clips at those frame rates). A joint of the truth with no estimate counts as a
 miss for PCK@10cm and is left out of the mean error, as `posture evaluate`
 scores. Every run is listed; none is dropped.
 """
@@ -105,7 +105,7 @@ def summary(runs):
 
 
 runs = {}
-for variant in ("tpose", "notpose", "gap", "mesh"):
+for variant in ("tpose", "notpose", "gap", "mesh", "fps15", "fps7.5"):
     vdir = os.path.join(out, variant)
     if not os.path.isdir(vdir):
         continue
@@ -117,10 +117,11 @@ for variant in ("tpose", "notpose", "gap", "mesh"):
 
 print("| variant | source | runs | frames | MPJPE cm | PCK@10cm | hands cm | labels | ms median (p95 median, max) | fall alerts |")
 print("|---|---|---|---|---|---|---|---|---|---|")
-for variant in ("tpose", "notpose", "mesh"):
+for variant in ("tpose", "notpose", "mesh", "fps15", "fps7.5"):
+    present = {n[:3] for (v, n) in runs if v == variant}
     for src in ("msr", "utk", "cmu", "all"):
         rs = [r for (v, n), r in runs.items() if v == variant and (src == "all" or n.startswith(src))]
-        if not rs:
+        if not rs or (src == "all" and len(present) < 2):
             continue
         s = summary(rs)
         lab = f"{s['labels']:.3f}" if s["labels"] is not None else "-"
