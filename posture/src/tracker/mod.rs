@@ -12,8 +12,9 @@
 //! explains the frame clearly better; the
 //! prediction centre extrapolates the last two frames
 //! (damped constant velocity), and a second start moves the last pose as
-//! the nodes' centroid moved since the last frame; each frame is searched in stages (root, trunk
-//! and head, then each limb) and the stages run twice; a weak Gaussian prior
+//! the nodes' centroid moved since the last frame; each frame is searched
+//! in stages (root, trunk and head, then each limb) and the stages run
+//! twice; a weak Gaussian prior
 //! on the change from the prediction keeps poses the fitness cannot tell
 //! apart from wandering; each predicted frame the legs are also refitted
 //! swapped left for right, and the fit is polished by a compass search; the

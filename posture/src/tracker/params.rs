@@ -87,8 +87,9 @@ pub struct TrackerParams {
     /// constant-velocity prediction only (`velocity_damping`); 2 (the
     /// default) also searches, from the same state, from the previous pose
     /// (constant position, moved with the nodes' centroid: see
-    /// [`TrackerParams::centroid_start`]) and keeps the fit that costs less: two motion
-    /// models, as in multiple-model trackers (Blom & Bar-Shalom 1988), for
+    /// [`TrackerParams::centroid_start`]) and keeps the fit that costs
+    /// less: two motion models, as in multiple-model trackers (Blom &
+    /// Bar-Shalom 1988), for
     /// a body that keeps moving and one that stops or turns back, where a
     /// single local search stays in the basin its prediction fell into: the
     /// fitness has deeper optima near the truth than one search finds (see

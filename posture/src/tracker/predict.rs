@@ -49,8 +49,9 @@ impl Searcher<'_> {
         let (centre, prev) = self.prediction(memory, centroid);
         let mut fit = self.refine(memory, centre, 0, TrackStatus::Tracked, Reach::Near)?;
         if params.prediction_starts > 1 && centre != prev {
-            // The constant-position start, searched from the same memory;
-            // the cheaper of the two fits stands.
+            // The constant-position start (moved with the centroid),
+            // searched from the same memory; the cheaper of the two fits
+            // stands.
             let second = self.refine(memory, prev, 0, TrackStatus::Tracked, Reach::Near)?;
             fit = cheaper_start(fit, second);
         }
