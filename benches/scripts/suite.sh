@@ -20,8 +20,8 @@
 # Usage: benches/scripts/suite.sh [out-dir]      (needs ../shared/data)
 # JOBS=N runs N sequences at once (default 2). SUBSET=quick runs a fifth of
 # the sequences; VARIANTS=a,b,.. only those of tpose, notpose, gap, mesh,
-# fps15 and fps7.5 (default all; VARIANTS=tpose only the T-pose start). BIN=path uses
-# that posture binary instead of building one.
+# fps15 and fps7.5 (default all; VARIANTS=tpose only the T-pose start).
+# BIN=path uses that posture binary instead of building one.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root="${POSTURE_DATA_DIR:-$(cd .. && pwd)/shared/data}"

@@ -6,9 +6,10 @@ Usage: suite_table.py OUT_DIR
 Per run: the tracked joints (track/joints.csv) against the rendered truth
 (seq/joints.csv), frames before the T-pose's end (30) not scored in the
 tpose, gap, mesh and frame-rate variants (mesh: the T-pose start on the
-MakeHuman mesh body; fps15 and fps7.5: the CMU clips at those frame rates). A joint of the truth with no estimate counts as a
-miss for PCK@10cm and is left out of the mean error, as `posture evaluate`
-scores. Every run is listed; none is dropped.
+MakeHuman mesh body; fps15 and fps7.5: the CMU clips at those frame
+rates). A joint of the truth with no estimate counts as a miss for
+PCK@10cm and is left out of the mean error, as `posture evaluate` scores.
+Every run is listed; none is dropped.
 """
 import csv
 import json
