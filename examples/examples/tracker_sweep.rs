@@ -39,6 +39,10 @@ const NAMES: &[(&str, &str)] = &[
         "centroid_start",
         "the previous-pose start follows the nodes' centroid (0 or 1)",
     ),
+    (
+        "recover_ignores_heading",
+        "a poor fit's fresh search covers every heading (0 or 1)",
+    ),
     ("angle_spread_deg", "search spread of each angle"),
     ("rotation_spread_deg", "search spread of the root rotations"),
     (
@@ -111,6 +115,7 @@ fn set(p: &mut PipelineParams, name: &str, value: &str) -> Result<(), String> {
             }
         }
         "centroid_start" => t.centroid_start = u()? != 0,
+        "recover_ignores_heading" => t.recover_ignores_heading = u()? != 0,
         "angle_spread_deg" => t.angle_spread_deg = f()?,
         "rotation_spread_deg" => t.rotation_spread_deg = f()?,
         "translation_spread" => t.translation_spread = f()?,

@@ -229,18 +229,30 @@ impl Searcher<'_> {
 
     /// A fresh search from a standing pose (root first, over every heading
     /// or within the heading window of `memory`, then the staged search
-    /// and the polish), for a person lost or not yet found, or as a second
-    /// opinion on a poor fit.
+    /// and the polish), for a person lost or not yet found.
     pub fn reacquire(&mut self, memory: &Memory, centroid: Vec3) -> Result<Candidate, Error> {
         let params = &self.engine.params;
-        let root = root_guess(&memory.size, centroid);
-        let mut template = memory.standing(root);
-        // Root only from a standing pose: over every heading, or around the
-        // last trusted one while it is recent.
         let window = memory.heading_window(
             params.heading_memory,
             params.heading_window_deg.to_radians(),
         );
+        self.fresh_search(memory, centroid, window)
+    }
+
+    /// The fresh search of [`Searcher::reacquire`] with the heading range
+    /// given: `Some((heading, half_width))` (radians) around a heading, or
+    /// `None` for every heading (facing the camera or turned up to
+    /// [`UNKNOWN_HEADING`] from it).
+    pub(super) fn fresh_search(
+        &mut self,
+        memory: &Memory,
+        centroid: Vec3,
+        window: Option<(f32, f32)>,
+    ) -> Result<Candidate, Error> {
+        let root = root_guess(&memory.size, centroid);
+        let mut template = memory.standing(root);
+        // Root only from a standing pose: over every heading, or around the
+        // window's.
         if let Some((h, _)) = window {
             template[HEADING] = h;
         }

@@ -65,7 +65,9 @@ pub struct TrackerParams {
     /// ten frames' worth of evaluations).
     pub recover_every: usize,
     /// Half-width (degrees) of the heading range a fresh search covers
-    /// around the last trusted heading. The fitness sees the body's front
+    /// around the last trusted heading (the search for a lost person, and
+    /// a poor fit's without [`TrackerParams::recover_ignores_heading`]).
+    /// The fitness sees the body's front
     /// and back surfaces alike, so a search over every heading often
     /// returns the person turned about; people do not turn that fast.
     pub heading_window_deg: f32,
@@ -73,6 +75,15 @@ pub struct TrackerParams {
     /// applies; afterwards (a person who left and came back) every heading
     /// is searched.
     pub heading_memory: usize,
+    /// The fresh search that a poor fit gets (see
+    /// [`TrackerParams::recover_cost`]) covers every heading, facing the
+    /// camera or turned up to 110 degrees from it, as for a person found
+    /// anew, rather than the heading window around the poor fit's own
+    /// heading. A fit gone poor has often gone poor by turning the wrong
+    /// way (at side-on, turning towards the camera and away from it look
+    /// alike), and a window around its heading keeps the fresh search on
+    /// the wrong side. `false` searches the window.
+    pub recover_ignores_heading: bool,
     /// Weight of the motion prior: each stage's cost in the prediction step
     /// gains this times the mean over its parameters of `(change from the
     /// stage's starting point / search spread)^2`, a Gaussian prior on the
@@ -225,6 +236,7 @@ impl Default for TrackerParams {
             recover_every: 6,
             heading_window_deg: 60.0,
             heading_memory: 30,
+            recover_ignores_heading: true,
             refine_passes: 2,
             prediction_starts: 2,
             centroid_start: true,

@@ -91,10 +91,25 @@ impl Searcher<'_> {
 
     /// A poor fit also gets a fresh search from a standing pose, and the
     /// better of the two is kept (a local search cannot leave a wrong
-    /// basin). The fresh search's trusted heading stays even when its fit
-    /// does not (as the tracker has always done).
-    fn second_opinion(&mut self, mut fit: Candidate, centroid: Vec3) -> Result<Candidate, Error> {
-        let mut again = self.reacquire(&fit.memory, centroid)?;
+    /// basin). The fresh search covers every heading when
+    /// [`super::TrackerParams::recover_ignores_heading`] is on, else the
+    /// window around the fit's. The fresh search's trusted heading stays
+    /// even when its fit does not (as the tracker has always done).
+    pub(super) fn second_opinion(
+        &mut self,
+        mut fit: Candidate,
+        centroid: Vec3,
+    ) -> Result<Candidate, Error> {
+        let params = &self.engine.params;
+        let window = if params.recover_ignores_heading {
+            None
+        } else {
+            fit.memory.heading_window(
+                params.heading_memory,
+                params.heading_window_deg.to_radians(),
+            )
+        };
+        let mut again = self.fresh_search(&fit.memory, centroid, window)?;
         if again.cost < fit.cost {
             again.evaluations += fit.evaluations;
             return Ok(again);

@@ -331,6 +331,47 @@ fn a_tracked_fit_with_its_back_to_the_camera_is_refitted_facing_it_when_due() {
 }
 
 #[test]
+fn a_poor_fits_fresh_search_is_not_held_to_its_wrong_heading() {
+    // Evidence of a person facing the camera (heading 0), and a poor
+    // tracked fit turned side-on away from it (heading 120 degrees), whose
+    // own heading is the last trusted one.
+    let mut params = TrackerParams::default();
+    params.fitness.form = crate::fitness::FitnessForm::Axis;
+    let headings = |ignores: bool| {
+        let params = TrackerParams {
+            recover_ignores_heading: ignores,
+            ..params.clone()
+        };
+        let mut t = Tracker::new(params, Vec3::NEG_Y).expect("valid settings");
+        let (q, root) = pose();
+        let root = [root[0], root[1], root[2], 0.0, 0.0, 0.0];
+        t.set_pose(&q, &root).expect("finite pose");
+        let ev = evidence_of(&t, &q, &root);
+        let mut wrong = full_of(&t, &q, &root);
+        wrong[super::layout::HEADING] = 120f32.to_radians();
+        let mut memory = t.memory.adopted(&wrong, TrackStatus::Tracked);
+        let mut search = Searcher {
+            engine: &t.engine,
+            ev: &ev,
+            rng: &mut t.rng,
+        };
+        let cost = search.fitness_of(&memory.size, &wrong);
+        memory.typical_cost = Some(cost / 4.0);
+        let fit = memory.candidate(wrong, cost, TrackStatus::Tracked, 0);
+        let centroid = ev.centroid().expect("nodes");
+        let kept = search.second_opinion(fit, centroid).expect("a search");
+        (kept.full[super::layout::HEADING], kept.cost, cost)
+    };
+    let (heading, kept, poor) = headings(true);
+    assert!(heading.cos() > 0.9, "heading {heading}");
+    assert!(kept < poor / 2.0, "{kept} against {poor}");
+    // Held to the window around its own heading, the fresh search stays
+    // turned away.
+    let (heading, _, _) = headings(false);
+    assert!(heading.cos() < 0.5, "heading {heading}");
+}
+
+#[test]
 fn a_lost_arm_is_refitted_from_typical_poses_when_due() {
     // Evidence of a person with both arms hanging; the fit has its left arm
     // held out to the side, where no node is. Not due, arms that explain
