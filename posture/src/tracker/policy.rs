@@ -60,8 +60,15 @@ pub(super) fn standing_beats_tpose(standing: f32, tpose: f32) -> bool {
 /// A fresh fit facing the camera replaces the same fit turned away (see
 /// `front.rs`) unless it costs more than this times as much: the two differ
 /// by little more than the fitness's noise when the evidence cannot tell
-/// front from back.
-pub(super) const FRONT_COST_RATIO: f32 = 1.15;
+/// front from back, and a refit from the turned pose rarely reaches the
+/// cost of the fit it turns (its bent elbows and knees cannot stay where
+/// they were). At 1.15, UTKinect people facing the camera stayed fitted
+/// turned away for 100 frames and more, their facing refits costing
+/// 1.2-2 times as much; at 1.4 the T-pose suite gained 0.11 cm (UTKinect
+/// 9.19 -> 9.02 cm, MSR Action3D and CMU unchanged, eight seeds), at 1.8
+/// 0.17, but the CMU clips, where people do turn away, lost 0.05
+/// (`benches/BENCHMARKS.md`, session 22).
+pub(super) const FRONT_COST_RATIO: f32 = 1.4;
 
 /// Two priors say which way a person faces: people mostly face a camera
 /// that watches them, and people mostly walk forwards. When they agree, a
@@ -212,8 +219,8 @@ mod tests {
         assert!(!turned_is_kept(0.61, 0.5, Priors::Agree));
         assert!(turned_is_kept(0.5, 0.5, Priors::Disagree));
         assert!(!turned_is_kept(0.51, 0.5, Priors::Disagree));
-        assert!(front_is_kept(0.575, 0.5, Priors::Agree));
-        assert!(!front_is_kept(0.58, 0.5, Priors::Agree));
+        assert!(front_is_kept(0.69, 0.5, Priors::Agree));
+        assert!(!front_is_kept(0.71, 0.5, Priors::Agree));
         assert!(!front_is_kept(0.51, 0.5, Priors::Disagree));
     }
 

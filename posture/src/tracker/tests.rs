@@ -327,7 +327,11 @@ fn a_tracked_fit_with_its_back_to_the_camera_is_refitted_facing_it_when_due() {
     let heading = kept.full[super::layout::HEADING];
     assert!(heading.cos() > 0.0, "still turned away: heading {heading}");
     assert_eq!(kept.memory.since_front, 0);
-    assert!(kept.cost <= cost * 1.15, "{} against {cost}", kept.cost);
+    assert!(
+        kept.cost <= cost * policy::FRONT_COST_RATIO,
+        "{} against {cost}",
+        kept.cost
+    );
 }
 
 #[test]
