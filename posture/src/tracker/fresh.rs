@@ -229,7 +229,8 @@ impl Searcher<'_> {
 
     /// A fresh search from a standing pose (root first, over every heading
     /// or within the heading window of `memory`, then the staged search
-    /// and the polish), for a person lost or not yet found.
+    /// and the polish), for a person lost or not yet found (and for a poor
+    /// fit without [`super::TrackerParams::recover_ignores_heading`]).
     pub fn reacquire(&mut self, memory: &Memory, centroid: Vec3) -> Result<Candidate, Error> {
         let params = &self.engine.params;
         let window = memory.heading_window(

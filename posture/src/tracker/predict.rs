@@ -100,16 +100,11 @@ impl Searcher<'_> {
         mut fit: Candidate,
         centroid: Vec3,
     ) -> Result<Candidate, Error> {
-        let params = &self.engine.params;
-        let window = if params.recover_ignores_heading {
-            None
+        let mut again = if self.engine.params.recover_ignores_heading {
+            self.fresh_search(&fit.memory, centroid, None)?
         } else {
-            fit.memory.heading_window(
-                params.heading_memory,
-                params.heading_window_deg.to_radians(),
-            )
+            self.reacquire(&fit.memory, centroid)?
         };
-        let mut again = self.fresh_search(&fit.memory, centroid, window)?;
         if again.cost < fit.cost {
             again.evaluations += fit.evaluations;
             return Ok(again);
