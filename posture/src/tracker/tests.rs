@@ -289,18 +289,25 @@ fn measured_lengths_move_towards_a_bent_body_and_leave_a_fitted_one() {
     }
 }
 
-#[test]
-fn a_tracked_fit_with_its_back_to_the_camera_is_refitted_facing_it_when_due() {
-    // Evidence of a person facing the camera (heading 0), and a tracked
-    // fit of the same person turned about (heading pi, left for right).
-    let mut params = TrackerParams::default();
+/// A tracker of `params` with the axis form of the fitness that last saw
+/// [`pose`] facing the camera (heading 0, no tilt), the evidence of that
+/// pose, and its full parameter vector.
+fn facing_the_camera(mut params: TrackerParams) -> (Tracker, Evidence, Full) {
     params.fitness.form = crate::fitness::FitnessForm::Axis;
     let mut t = Tracker::new(params, Vec3::NEG_Y).expect("valid settings");
     let (q, root) = pose();
     let root = [root[0], root[1], root[2], 0.0, 0.0, 0.0];
     t.set_pose(&q, &root).expect("finite pose");
     let ev = evidence_of(&t, &q, &root);
-    let mut turned = full_of(&t, &q, &root);
+    let full = full_of(&t, &q, &root);
+    (t, ev, full)
+}
+
+#[test]
+fn a_tracked_fit_with_its_back_to_the_camera_is_refitted_facing_it_when_due() {
+    // Evidence of a person facing the camera (heading 0), and a tracked
+    // fit of the same person turned about (heading pi, left for right).
+    let (mut t, ev, mut turned) = facing_the_camera(TrackerParams::default());
     super::layout::swap_arms(&mut turned);
     super::layout::swap_legs(&mut turned);
     turned[super::layout::HEADING] = std::f32::consts::PI;
@@ -339,19 +346,11 @@ fn a_poor_fits_fresh_search_is_not_held_to_its_wrong_heading() {
     // Evidence of a person facing the camera (heading 0), and a poor
     // tracked fit turned side-on away from it (heading 120 degrees), whose
     // own heading is the last trusted one.
-    let mut params = TrackerParams::default();
-    params.fitness.form = crate::fitness::FitnessForm::Axis;
     let headings = |ignores: bool| {
-        let params = TrackerParams {
+        let (mut t, ev, mut wrong) = facing_the_camera(TrackerParams {
             recover_ignores_heading: ignores,
-            ..params.clone()
-        };
-        let mut t = Tracker::new(params, Vec3::NEG_Y).expect("valid settings");
-        let (q, root) = pose();
-        let root = [root[0], root[1], root[2], 0.0, 0.0, 0.0];
-        t.set_pose(&q, &root).expect("finite pose");
-        let ev = evidence_of(&t, &q, &root);
-        let mut wrong = full_of(&t, &q, &root);
+            ..TrackerParams::default()
+        });
         wrong[super::layout::HEADING] = 120f32.to_radians();
         let mut memory = t.memory.adopted(&wrong, TrackStatus::Tracked);
         let mut search = Searcher {
