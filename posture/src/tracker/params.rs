@@ -67,9 +67,9 @@ pub struct TrackerParams {
     /// Half-width (degrees) of the heading range a fresh search covers
     /// around the last trusted heading (the search for a lost person, and
     /// a poor fit's without [`TrackerParams::recover_ignores_heading`]).
-    /// The fitness sees the body's front
-    /// and back surfaces alike, so a search over every heading often
-    /// returns the person turned about; people do not turn that fast.
+    /// The fitness sees the body's front and back surfaces alike, so a
+    /// search over every heading often returns the person turned about;
+    /// people do not turn that fast.
     pub heading_window_deg: f32,
     /// For this many frames after the last trusted fit the heading window
     /// applies; afterwards (a person who left and came back) every heading
@@ -82,7 +82,10 @@ pub struct TrackerParams {
     /// heading. A fit gone poor has often gone poor by turning the wrong
     /// way (at side-on, turning towards the camera and away from it look
     /// alike), and a window around its heading keeps the fresh search on
-    /// the wrong side. `false` searches the window.
+    /// the wrong side. On the suite (eight seeds) it took the T-pose runs
+    /// from 8.04 to 7.74 cm (UTKinect 9.63 to 9.19) and those without a
+    /// T-pose from 8.53 to 8.44 (`benches/BENCHMARKS.md`, session 22).
+    /// `false` searches the window.
     pub recover_ignores_heading: bool,
     /// Weight of the motion prior: each stage's cost in the prediction step
     /// gains this times the mean over its parameters of `(change from the
