@@ -257,15 +257,22 @@ impl FallDetector {
     /// coming down at half [`FallParams::fall_speed`] or more (a descent
     /// slowing down above the floor is the end of a bend as likely as a fall
     /// cut short). The skeleton's fall in progress counts only when the
-    /// cloud, if it was seen in the last frame, is coming down fast or is low
-    /// too. The detector then starts afresh.
+    /// cloud, if it was seen in the last frame, is low too or would count by
+    /// the same rule (on the floor, or still coming down at half the fall
+    /// speed). The detector then starts afresh.
     pub fn finish(&mut self) -> Option<FallEvent> {
         let frame = self.last_frame?;
         // As for a confirmation, the cloud in view must agree with the
         // skeleton: a fit that collapses in the last frames of a bend looks
         // like a fall cut short (MSR Action3D's pick-up, a20_s02), while the
-        // cloud of a real one comes down too.
-        if self.cloud.seen_at(frame) && !self.cloud.active() && !self.cloud.low_at(frame) {
+        // cloud of a real one comes down too, and fast. A cloud whose
+        // descent is slowing above the floor is a bend (a fast deep one
+        // cut off, `benches/scripts/robustness.sh`'s back view).
+        let cloud_agrees = self
+            .cloud
+            .pending_event(frame, FallConfirmation::EndOfStream, &self.params)
+            .is_some();
+        if self.cloud.seen_at(frame) && !cloud_agrees && !self.cloud.low_at(frame) {
             self.skeleton = Track::new(FallSource::Skeleton);
         }
         let event = self.earliest_pending(frame, FallConfirmation::EndOfStream);

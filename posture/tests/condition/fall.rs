@@ -456,6 +456,50 @@ fn a_skeleton_fall_cut_short_beside_a_bending_cloud_is_not_reported_at_the_end()
 }
 
 #[test]
+fn a_skeleton_fall_cut_short_beside_a_cloud_that_slows_is_not_reported_at_the_end() {
+    // As above, but the cloud's squat is fast enough to start a descent of
+    // its own, and has slowed down above the floor when the recording ends
+    // (a deep fast bend cut off, fitted by a skeleton that collapses, as in
+    // `robustness.sh`'s back view): neither is a fall cut short.
+    let scene = Scene::default();
+    let cloud_poses = motion(&STANDING, &SQUAT, 1.0, 0.5, 0.0, Profile::Smooth);
+    let fit_poses = motion(&STANDING, &PRONE, 1.0, 0.7, 0.0, Profile::Accelerating);
+    // Cut in the squat's last frames: the cloud's descent is still under
+    // way but below half the fall speed.
+    let cut = 30 + 17;
+    let mut alone = FallDetector::new(FallParams::default()).unwrap();
+    let mut beside = FallDetector::new(FallParams::default()).unwrap();
+    let mut cloud_only = FallDetector::new(FallParams::default()).unwrap();
+    for i in 0..cut {
+        let fit = scene.observe(&fit_poses[i]);
+        let seen = scene.observe(&cloud_poses[i.min(cloud_poses.len() - 1)]);
+        assert!(alone
+            .update(i, &Observation { cloud: None, ..fit })
+            .is_none());
+        let both = Observation {
+            cloud: seen.cloud,
+            ..fit
+        };
+        assert!(beside.update(i, &both).is_none(), "frame {i}");
+        let cloud = Observation {
+            skeleton: None,
+            ..seen
+        };
+        assert!(cloud_only.update(i, &cloud).is_none());
+    }
+    assert!(
+        cloud_only.in_progress(),
+        "the bend must start a descent of the cloud's own"
+    );
+    assert_eq!(cloud_only.finish(), None, "the cloud has slowed down");
+    let end = alone
+        .finish()
+        .expect("the skeleton alone is a fall cut short");
+    assert_eq!(end.confirmation, FallConfirmation::EndOfStream);
+    assert_eq!(beside.finish(), None, "beside the slowing cloud it is not");
+}
+
+#[test]
 fn a_skeleton_fall_waits_for_the_cloud_to_reach_the_floor() {
     // A fall as the skeleton shows it; the cloud comes down with it to a
     // kneel (its top 0.75 m) and only sinks to the floor 1 s later, slowly
