@@ -409,23 +409,14 @@ fn a_skeleton_on_the_floor_above_a_crouching_cloud_raises_nothing() {
     assert_eq!(raised_beside, 0, "beside the crouching cloud it is not");
 }
 
-#[test]
-fn a_skeleton_fall_cut_short_beside_a_bending_cloud_is_not_reported_at_the_end() {
-    // The recording ends 0.5 s into what the skeleton shows as a fall (a fit
-    // that collapses as the person bends, MSR Action3D's pick-up), while
-    // the cloud shows a bend: coming down fast enough to back the
-    // skeleton's descent, not fast enough for a fall of its own, and well
-    // off the floor. Alone, that skeleton is a fall cut short; beside that
-    // cloud it is not.
+/// Three detectors fed the first `cut` frames of a skeleton's fall
+/// (`fit_poses`) and a cloud's motion (`cloud_poses`, held at its last
+/// pose): the skeleton alone, both together, the cloud alone; none raises
+/// an event on the way.
+fn fed_until_the_cut(fit_poses: &[Pose], cloud_poses: &[Pose], cut: usize) -> [FallDetector; 3] {
     let scene = Scene::default();
-    let bend_s = 0.75;
-    let cloud_poses = motion(&STANDING, &STOOP, 1.0, bend_s, 0.0, Profile::Smooth);
-    let fit_poses = motion(&STANDING, &PRONE, 1.0, 0.7, 0.0, Profile::Accelerating);
-    let cut = 30 + 15;
-    let mut alone = FallDetector::new(FallParams::default()).unwrap();
-    let mut beside = FallDetector::new(FallParams::default()).unwrap();
-    let mut cloud_only = FallDetector::new(FallParams::default()).unwrap();
-    let mut cloud_started = false;
+    let new = || FallDetector::new(FallParams::default()).unwrap();
+    let (mut alone, mut beside, mut cloud_only) = (new(), new(), new());
     for i in 0..cut {
         let fit = scene.observe(&fit_poses[i]);
         let seen = scene.observe(&cloud_poses[i.min(cloud_poses.len() - 1)]);
@@ -442,12 +433,30 @@ fn a_skeleton_fall_cut_short_beside_a_bending_cloud_is_not_reported_at_the_end()
             ..seen
         };
         assert!(cloud_only.update(i, &cloud).is_none());
-        cloud_started |= cloud_only.in_progress();
     }
-    assert!(
-        !cloud_started,
-        "the bend must not be a fall of the cloud's own"
-    );
+    [alone, beside, cloud_only]
+}
+
+#[test]
+fn a_skeleton_fall_cut_short_beside_a_bending_cloud_is_not_reported_at_the_end() {
+    // The recording ends 0.5 s into what the skeleton shows as a fall (a fit
+    // that collapses as the person bends, MSR Action3D's pick-up), while
+    // the cloud shows a bend: coming down fast enough to back the
+    // skeleton's descent, not fast enough for a fall of its own, and well
+    // off the floor. Alone, that skeleton is a fall cut short; beside that
+    // cloud it is not.
+    let cloud_poses = motion(&STANDING, &STOOP, 1.0, 0.75, 0.0, Profile::Smooth);
+    let fit_poses = motion(&STANDING, &PRONE, 1.0, 0.7, 0.0, Profile::Accelerating);
+    let cut = 30 + 15;
+    // The cloud's own descent never starts, cut anywhere before.
+    for early in 1..=cut {
+        let [.., cloud_only] = fed_until_the_cut(&fit_poses, &cloud_poses, early);
+        assert!(
+            !cloud_only.in_progress(),
+            "the bend must not be a fall of the cloud's own (frame {early})"
+        );
+    }
+    let [mut alone, mut beside, _] = fed_until_the_cut(&fit_poses, &cloud_poses, cut);
     let end = alone
         .finish()
         .expect("the skeleton alone is a fall cut short");
@@ -461,32 +470,12 @@ fn a_skeleton_fall_cut_short_beside_a_cloud_that_slows_is_not_reported_at_the_en
     // its own, and has slowed down above the floor when the recording ends
     // (a deep fast bend cut off, fitted by a skeleton that collapses, as in
     // `robustness.sh`'s back view): neither is a fall cut short.
-    let scene = Scene::default();
     let cloud_poses = motion(&STANDING, &SQUAT, 1.0, 0.5, 0.0, Profile::Smooth);
     let fit_poses = motion(&STANDING, &PRONE, 1.0, 0.7, 0.0, Profile::Accelerating);
     // Cut in the squat's last frames: the cloud's descent is still under
     // way but below half the fall speed.
     let cut = 30 + 17;
-    let mut alone = FallDetector::new(FallParams::default()).unwrap();
-    let mut beside = FallDetector::new(FallParams::default()).unwrap();
-    let mut cloud_only = FallDetector::new(FallParams::default()).unwrap();
-    for i in 0..cut {
-        let fit = scene.observe(&fit_poses[i]);
-        let seen = scene.observe(&cloud_poses[i.min(cloud_poses.len() - 1)]);
-        assert!(alone
-            .update(i, &Observation { cloud: None, ..fit })
-            .is_none());
-        let both = Observation {
-            cloud: seen.cloud,
-            ..fit
-        };
-        assert!(beside.update(i, &both).is_none(), "frame {i}");
-        let cloud = Observation {
-            skeleton: None,
-            ..seen
-        };
-        assert!(cloud_only.update(i, &cloud).is_none());
-    }
+    let [mut alone, mut beside, mut cloud_only] = fed_until_the_cut(&fit_poses, &cloud_poses, cut);
     assert!(
         cloud_only.in_progress(),
         "the bend must start a descent of the cloud's own"
