@@ -64,7 +64,7 @@ pub(super) fn standing_beats_tpose(standing: f32, tpose: f32) -> bool {
 /// cost of the fit it turns (its bent elbows and knees cannot stay where
 /// they were). At 1.15, UTKinect people facing the camera stayed fitted
 /// turned away for 100 frames and more, their facing refits costing
-/// 1.2-2 times as much; at 1.4 the T-pose suite gained 0.11 cm (UTKinect
+/// 1.2-4 times as much; at 1.4 the T-pose suite gained 0.11 cm (UTKinect
 /// 9.19 -> 9.02 cm, MSR Action3D and CMU unchanged, eight seeds), at 1.8
 /// 0.17, but the CMU clips, where people do turn away, lost 0.05
 /// (`benches/BENCHMARKS.md`, session 22).

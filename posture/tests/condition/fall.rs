@@ -412,11 +412,17 @@ fn a_skeleton_on_the_floor_above_a_crouching_cloud_raises_nothing() {
 /// Three detectors fed the first `cut` frames of a skeleton's fall
 /// (`fit_poses`) and a cloud's motion (`cloud_poses`, held at its last
 /// pose): the skeleton alone, both together, the cloud alone; none raises
-/// an event on the way.
-fn fed_until_the_cut(fit_poses: &[Pose], cloud_poses: &[Pose], cut: usize) -> [FallDetector; 3] {
+/// an event on the way. Also whether the cloud's own descent started at
+/// any frame.
+fn fed_until_the_cut(
+    fit_poses: &[Pose],
+    cloud_poses: &[Pose],
+    cut: usize,
+) -> ([FallDetector; 3], bool) {
     let scene = Scene::default();
     let new = || FallDetector::new(FallParams::default()).unwrap();
     let (mut alone, mut beside, mut cloud_only) = (new(), new(), new());
+    let mut cloud_started = false;
     for i in 0..cut {
         let fit = scene.observe(&fit_poses[i]);
         let seen = scene.observe(&cloud_poses[i.min(cloud_poses.len() - 1)]);
@@ -433,8 +439,19 @@ fn fed_until_the_cut(fit_poses: &[Pose], cloud_poses: &[Pose], cut: usize) -> [F
             ..seen
         };
         assert!(cloud_only.update(i, &cloud).is_none());
+        cloud_started |= cloud_only.in_progress();
     }
-    [alone, beside, cloud_only]
+    ([alone, beside, cloud_only], cloud_started)
+}
+
+/// The skeleton alone reports a fall cut short at the end; beside the
+/// cloud (`why` it does not count) the same skeleton reports nothing.
+fn cut_short_alone_not_beside(mut alone: FallDetector, mut beside: FallDetector, why: &str) {
+    let end = alone
+        .finish()
+        .expect("the skeleton alone is a fall cut short");
+    assert_eq!(end.confirmation, FallConfirmation::EndOfStream);
+    assert_eq!(beside.finish(), None, "beside {why} it is not");
 }
 
 #[test]
@@ -447,21 +464,12 @@ fn a_skeleton_fall_cut_short_beside_a_bending_cloud_is_not_reported_at_the_end()
     // cloud it is not.
     let cloud_poses = motion(&STANDING, &STOOP, 1.0, 0.75, 0.0, Profile::Smooth);
     let fit_poses = motion(&STANDING, &PRONE, 1.0, 0.7, 0.0, Profile::Accelerating);
-    let cut = 30 + 15;
-    // The cloud's own descent never starts, cut anywhere before.
-    for early in 1..=cut {
-        let [.., cloud_only] = fed_until_the_cut(&fit_poses, &cloud_poses, early);
-        assert!(
-            !cloud_only.in_progress(),
-            "the bend must not be a fall of the cloud's own (frame {early})"
-        );
-    }
-    let [mut alone, mut beside, _] = fed_until_the_cut(&fit_poses, &cloud_poses, cut);
-    let end = alone
-        .finish()
-        .expect("the skeleton alone is a fall cut short");
-    assert_eq!(end.confirmation, FallConfirmation::EndOfStream);
-    assert_eq!(beside.finish(), None, "beside the bending cloud it is not");
+    let ([alone, beside, _], cloud_started) = fed_until_the_cut(&fit_poses, &cloud_poses, 30 + 15);
+    assert!(
+        !cloud_started,
+        "the bend must not be a fall of the cloud's own"
+    );
+    cut_short_alone_not_beside(alone, beside, "the bending cloud");
 }
 
 #[test]
@@ -475,17 +483,13 @@ fn a_skeleton_fall_cut_short_beside_a_cloud_that_slows_is_not_reported_at_the_en
     // Cut in the squat's last frames: the cloud's descent is still under
     // way but below half the fall speed.
     let cut = 30 + 17;
-    let [mut alone, mut beside, mut cloud_only] = fed_until_the_cut(&fit_poses, &cloud_poses, cut);
+    let ([alone, beside, mut cloud_only], _) = fed_until_the_cut(&fit_poses, &cloud_poses, cut);
     assert!(
         cloud_only.in_progress(),
         "the bend must start a descent of the cloud's own"
     );
     assert_eq!(cloud_only.finish(), None, "the cloud has slowed down");
-    let end = alone
-        .finish()
-        .expect("the skeleton alone is a fall cut short");
-    assert_eq!(end.confirmation, FallConfirmation::EndOfStream);
-    assert_eq!(beside.finish(), None, "beside the slowing cloud it is not");
+    cut_short_alone_not_beside(alone, beside, "the slowing cloud");
 }
 
 #[test]
