@@ -43,6 +43,14 @@ const NAMES: &[(&str, &str)] = &[
         "recover_ignores_heading",
         "a poor fit's fresh search covers every heading (0 or 1)",
     ),
+    (
+        "arm_proposals",
+        "arms refitted to nodes nothing explains (0 or 1)",
+    ),
+    (
+        "leg_proposals",
+        "legs refitted to nodes nothing explains (0 or 1)",
+    ),
     ("angle_spread_deg", "search spread of each angle"),
     ("rotation_spread_deg", "search spread of the root rotations"),
     (
@@ -115,6 +123,8 @@ fn set(p: &mut PipelineParams, name: &str, value: &str) -> Result<(), String> {
             }
         }
         "centroid_start" => t.centroid_start = u()? != 0,
+        "arm_proposals" => t.arm_proposals = u()? != 0,
+        "leg_proposals" => t.leg_proposals = u()? != 0,
         "recover_ignores_heading" => t.recover_ignores_heading = u()? != 0,
         "angle_spread_deg" => t.angle_spread_deg = f()?,
         "rotation_spread_deg" => t.rotation_spread_deg = f()?,

@@ -279,11 +279,12 @@ fn two_starts_search_twice_and_follow_the_walk() {
         let mut params = PipelineParams::default();
         params.tracker.seed = seed;
         params.tracker.prediction_starts = starts;
-        // the leg-swap check, the polish and the arm refits add
+        // the leg-swap check, the polish and the limb refits add
         // evaluations of their own
         params.tracker.leg_swap = false;
         params.tracker.polish_rounds = 0;
         params.tracker.arm_proposals = false;
+        params.tracker.leg_proposals = false;
         params.tracker.arm_rescue_every = 0;
         let mut p = pipeline_with(&scene, params);
         let (mut errors, mut evals) = (Vec::new(), Vec::new());

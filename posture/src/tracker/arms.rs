@@ -1,6 +1,7 @@
-//! The arm refit from bottom-up proposals: an arm that the evidence says is
-//! elsewhere ([`super::proposal::arm_proposals`]) is refitted from angles
-//! that put its hand there, and the refit kept when the fitness is lower.
+//! The limb refit from bottom-up proposals: an arm or a leg that the evidence
+//! says is elsewhere ([`super::proposal::limb_proposals`]) is refitted from
+//! angles that put its hand or foot there, and the refit kept when the
+//! fitness is lower.
 //! And the rescue of a lost arm: an arm that lies on the other arm (both
 //! fitted to one raised arm) or by the head, while the real arm (a hand on
 //! the hip, the arm hanging by the side) is explained by the trunk's
@@ -11,7 +12,7 @@
 use super::layout::{singles, split, Full, LIMBS};
 use super::memory::Candidate;
 use super::policy::improves;
-use super::proposal::{arm_proposals, reach_with_arm};
+use super::proposal::{limb_proposals, reach_with_limb};
 use super::search::{Searcher, Stage};
 use super::TrackStatus;
 use crate::body::N_ANGLES;
@@ -43,20 +44,39 @@ const ARM_STARTS: [[f32; 4]; 6] = [
 ];
 
 impl Searcher<'_> {
-    /// Refits each arm that the evidence proposes a new place for, from
+    /// Refits each limb that the evidence proposes a new place for, from
     /// the angles inverse kinematics gives for it, with one limb stage;
-    /// keeps each refit that lowers the fitness (see
-    /// [`super::TrackerParams::arm_proposals`]). A fit found by a search that
+    /// keeps each refit that lowers the fitness: the arms with
+    /// [`super::TrackerParams::arm_proposals`], the legs with
+    /// [`super::TrackerParams::leg_proposals`]. A fit found by a search that
     /// started as `status`.
-    pub fn arm_refit(&mut self, fit: Candidate, status: TrackStatus) -> Result<Candidate, Error> {
+    pub fn proposal_refit(
+        &mut self,
+        fit: Candidate,
+        status: TrackStatus,
+    ) -> Result<Candidate, Error> {
+        let p = &self.engine.params;
+        let limbs: Vec<usize> = [
+            p.arm_proposals,
+            p.arm_proposals,
+            p.leg_proposals,
+            p.leg_proposals,
+        ]
+        .iter()
+        .enumerate()
+        .filter_map(|(limb, &on)| on.then_some(limb))
+        .collect();
+        if limbs.is_empty() {
+            return Ok(fit);
+        }
         let size = fit.memory.size;
         let points = self.engine.points_of(&size, &fit.full);
-        let proposals = arm_proposals(&self.engine.body, size.height, &points, self.ev);
+        let proposals = limb_proposals(&self.engine.body, size.height, &points, self.ev, &limbs);
         let angle_spread = f64::from(self.engine.params.angle_spread_deg.to_radians()) * 1.5;
         let mut fit = fit;
         for p in proposals {
             let (q, root, lengths) = split(&fit.full, &size.base_lengths);
-            let (reached, _) = reach_with_arm(
+            let (reached, _) = reach_with_limb(
                 &self.engine.body,
                 (&q, &lengths, &root),
                 p.limb,
@@ -66,7 +86,7 @@ impl Searcher<'_> {
             );
             let mut start = fit.full;
             start[..N_ANGLES].copy_from_slice(&reached);
-            let (refit, c) = self.refit_arm(&mut fit, &start, p.limb, angle_spread)?;
+            let (refit, c) = self.refit_limb(&mut fit, &start, p.limb, angle_spread)?;
             if improves(c, fit.cost) {
                 fit = self.adopt(&fit.memory, refit, c, status, fit.evaluations);
             }
@@ -115,7 +135,7 @@ impl Searcher<'_> {
                 for (&i, a) in LIMBS[li].iter().zip(angles) {
                     start[i] = a;
                 }
-                let (refit, c) = self.refit_arm(&mut fit, &start, li, angle_spread)?;
+                let (refit, c) = self.refit_limb(&mut fit, &start, li, angle_spread)?;
                 if best.as_ref().is_none_or(|b| c < b.1) {
                     best = Some((refit, c));
                 }
@@ -134,9 +154,9 @@ impl Searcher<'_> {
         Ok(fit)
     }
 
-    /// One limb stage of arm `li` from `start` (the rest of `fit`'s pose
+    /// One limb stage of limb `li` from `start` (the rest of `fit`'s pose
     /// held), its result and cost; the evaluations are added to `fit`'s.
-    fn refit_arm(
+    fn refit_limb(
         &mut self,
         fit: &mut Candidate,
         start: &Full,

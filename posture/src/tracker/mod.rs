@@ -17,7 +17,8 @@
 //! twice; a weak Gaussian prior
 //! on the change from the prediction keeps poses the fitness cannot tell
 //! apart from wandering; each predicted frame the legs are also refitted
-//! swapped left for right, and the fit is polished by a compass search; the
+//! swapped left for right, the fit is polished by a compass search, and an
+//! arm or a leg is refitted where nodes that nothing explains propose; the
 //! link lengths are searched as scale factors of an average adult of the
 //! observed height (joint-centre widths for the shoulders and hips, so they
 //! stay anthropometric); a fit whose cost is high
@@ -38,8 +39,9 @@
 //!   the polish; `fresh`: the initial step and the fresh search from a
 //!   standing pose; `predict`: the prediction step and its second opinions.
 //! - `front`: a fit with its back to the camera refitted facing it;
-//!   `lengths`: the body's lengths measured while tracking; `arms` and
-//!   `proposal`: arms refitted where nodes that no link explains propose;
+//!   `lengths`: the body's lengths measured while tracking; `proposal`
+//!   and `arms`: arms and legs refitted where nodes that no link explains
+//!   propose, and lost arms rescued from typical poses;
 //!   `outgrown`: a body too small for its graph, measured afresh.
 //! - `policy`: which candidate is kept, and when a second opinion is due.
 //! - `memory`: what is remembered from frame to frame. Every search reads

@@ -140,6 +140,16 @@ pub struct TrackerParams {
     /// Baak et al. 2011). Off, the independent suite's hands are 2-4 cm
     /// worse (`benches/BENCHMARKS.md`, session 13).
     pub arm_proposals: bool,
+    /// Each tracked frame, also refit each leg that the evidence proposes
+    /// a new place for, as [`TrackerParams::arm_proposals`] does for the
+    /// arms: unexplained nodes below the hips (along the trunk) within the
+    /// leg's reach of its hip, the farthest of them more than 10 cm from
+    /// the foot. A thigh that swung forward to sit down, or a leg that
+    /// stepped out faster than the search reached, leaves such nodes. On
+    /// the suite (eight seeds) it takes UTKinect's sit-downs from 11.9 to
+    /// 10.5 cm and its feet from 11.0 to 10.3, all 63 runs from 7.63 to
+    /// 7.54 cm (`benches/BENCHMARKS.md`, session 23).
+    pub leg_proposals: bool,
     /// Every this many tracked frames, and whenever an arm is nearest to
     /// almost no node, each arm is refitted from six typical arm poses
     /// (hanging, hand on the hip, forward, to the side, raised, across the
@@ -245,6 +255,7 @@ impl Default for TrackerParams {
             centroid_start: true,
             leg_swap: true,
             arm_proposals: true,
+            leg_proposals: true,
             arm_rescue_every: 3,
             polish_rounds: 4,
             polish_step_deg: 3.0,

@@ -71,10 +71,10 @@ impl Searcher<'_> {
         if !check.poor || m.since_recovery < params.recover_every {
             let fit = self.turn_if_walking_backwards(fit)?;
             let fit = self.face_camera(fit)?;
-            // After the recovery decision: an arm refit must not make a
+            // After the recovery decision: a limb refit must not make a
             // wrong body look good enough to keep.
-            let fit = if params.arm_proposals && fit.status.is_tracked() {
-                self.arm_refit(fit, TrackStatus::Tracked)?
+            let fit = if fit.status.is_tracked() {
+                self.proposal_refit(fit, TrackStatus::Tracked)?
             } else {
                 fit
             };
