@@ -55,12 +55,12 @@ impl Searcher<'_> {
         fit: Candidate,
         status: TrackStatus,
     ) -> Result<Candidate, Error> {
-        let p = &self.engine.params;
+        let params = &self.engine.params;
         let limbs: Vec<usize> = [
-            p.arm_proposals,
-            p.arm_proposals,
-            p.leg_proposals,
-            p.leg_proposals,
+            params.arm_proposals,
+            params.arm_proposals,
+            params.leg_proposals,
+            params.leg_proposals,
         ]
         .iter()
         .enumerate()

@@ -161,8 +161,9 @@ pub(super) fn limb_proposals(
 /// (the current angles, the elbow or knee straight, bent a right angle),
 /// deterministic. Each angle moves at most one step of each size, so just
 /// under a radian from its start: a search that kept a step while it moved
-/// reached farther but measured worse, for the arms in session 13 and for
-/// the legs in session 23 (`benches/BENCHMARKS.md`). Returns the angles and the distance left, metres.
+/// reached farther but measured worse, for the arms in sessions 13 and 23
+/// and for the legs in session 23 (`benches/BENCHMARKS.md`). Returns the
+/// angles and the distance left, metres.
 #[must_use]
 pub(super) fn reach_with_limb(
     body: &BodyModel,
