@@ -56,22 +56,15 @@ impl Searcher<'_> {
         status: TrackStatus,
     ) -> Result<Candidate, Error> {
         let params = &self.engine.params;
-        let limbs: Vec<usize> = [
-            params.arm_proposals,
-            params.arm_proposals,
-            params.leg_proposals,
-            params.leg_proposals,
-        ]
-        .iter()
-        .enumerate()
-        .filter_map(|(limb, &on)| on.then_some(limb))
-        .collect();
-        if limbs.is_empty() {
-            return Ok(fit);
-        }
+        let limbs: &[usize] = match (params.arm_proposals, params.leg_proposals) {
+            (true, true) => &[0, 1, 2, 3],
+            (true, false) => &[0, 1],
+            (false, true) => &[2, 3],
+            (false, false) => return Ok(fit),
+        };
         let size = fit.memory.size;
         let points = self.engine.points_of(&size, &fit.full);
-        let proposals = limb_proposals(&self.engine.body, size.height, &points, self.ev, &limbs);
+        let proposals = limb_proposals(&self.engine.body, size.height, &points, self.ev, limbs);
         let angle_spread = f64::from(self.engine.params.angle_spread_deg.to_radians()) * 1.5;
         let mut fit = fit;
         for p in proposals {
