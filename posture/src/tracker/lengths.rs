@@ -2,18 +2,30 @@
 //! scale to torso, thigh and shank together, because a standing T-pose
 //! cannot show where along the straight trunk-and-leg line the hip joint
 //! lies, and one to shoulder width, upper arm and forearm, along the
-//! straight arm; without a T-pose the lengths are an average adult's. Sources put these joints in different places (a
-//! Kinect tracker's hips sit 10 cm higher on the trunk than a motion-capture
-//! rig's), and bodies differ. Frames where a hip, knee or elbow bends show
-//! the joint: every [`super::TrackerParams::length_every`] tracked frames, a
-//! good fit's seven body lengths and root position are searched with its
-//! angles held, and the lengths move [`LENGTH_STEP`] of the way to what that
-//! search found when the frame then costs less. Averaged that way over many
-//! frames, one noisy frame moves them little; a frame that cannot tell
-//! (standing straight) finds no cheaper lengths and leaves them. After a
-//! start without a T-pose (an average adult's lengths) they are measured
-//! every frame for [`EAGER_FRAMES`] tracked frames.
-
+//! straight arm; without a T-pose the lengths are an average adult's.
+//! Sources put these joints in different places (a Kinect tracker's hips
+//! sit 10 cm higher on the trunk than a motion-capture rig's), and bodies
+//! differ. Frames where a hip, knee or elbow bends show the joint: every
+//! [`super::TrackerParams::length_every`] tracked frames, the fit's seven
+//! body lengths and root position are searched with its angles held, and
+//! the lengths move [`LENGTH_STEP`] of the way to what that search found
+//! when the frame then costs less. Averaged that way over many frames, one
+//! noisy frame moves them little; a frame that cannot tell (standing
+//! straight) finds no cheaper lengths and leaves them. After a start
+//! without a T-pose (an average adult's lengths) they are measured every
+//! frame for [`EAGER_FRAMES`] tracked frames.
+//!
+//! Every tracked frame is measured, also one that fits worse than the
+//! recent frames did. Those are the frames where the lengths show and
+//! matter: a person sitting down with a trunk 8 cm too long and thighs
+//! 6 cm too short (UTKinect's Kinect skeletons against an average adult)
+//! cannot be fitted well in any pose. Measuring only the frames that cost
+//! no more than the running mean kept such lengths for whole recordings;
+//! without that condition the suite's error drops from 7.54 to 7.43 cm
+//! (`benches/BENCHMARKS.md`, session 24). A wrong pose is guarded against
+//! by the rest: the angles are held, the lengths move a quarter step at
+//! most 15 % away, within [`SCALE_RANGE`], and only when the frame then
+//! costs less.
 use super::layout::{scales_of, singles, Full, ROOT, SCALES};
 use super::memory::Candidate;
 use super::policy::improves;
@@ -49,13 +61,12 @@ const SCALE_SPREAD: f64 = 0.04;
 
 impl Searcher<'_> {
     /// The tracked fit `fit`, with its lengths moved towards a measurement
-    /// of this frame's when one is due and the fit is good (see the module
-    /// docs); the memory then keeps the new lengths.
+    /// of this frame's when one is due (see the module docs); the memory
+    /// then keeps the new lengths.
     pub fn measure_lengths(&mut self, mut fit: Candidate) -> Result<Candidate, Error> {
         let every = self.engine.params.length_every;
         let m = &fit.memory;
-        let good = m.typical_cost.is_some_and(|t| fit.cost <= t);
-        if every == 0 || fit.status != TrackStatus::Tracked || !good || m.scales.is_none() {
+        if every == 0 || fit.status != TrackStatus::Tracked || m.scales.is_none() {
             return Ok(fit);
         }
         let eager = m.eager_lengths > 0;

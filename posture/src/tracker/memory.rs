@@ -50,7 +50,7 @@ pub(super) struct Memory {
     /// Measurements left that are made every frame rather than every
     /// [`super::TrackerParams::length_every`]: after a start with an average
     /// adult's lengths (no T-pose measured them). Counts down on the frames
-    /// measured (good tracked fits).
+    /// measured (tracked fits).
     pub eager_lengths: usize,
     /// Frames running whose graph stood taller than the body can (see
     /// `outgrown.rs`).

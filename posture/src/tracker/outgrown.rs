@@ -2,8 +2,9 @@
 //! once, from a T-pose; a first frame that shows less of the person than
 //! is there (legs cut short by the segmentation, a recorded skeleton whose
 //! first frame is squashed) leaves a body that no pose can stretch to the
-//! graph, and the length measurement, which moves the lengths a step at a
-//! time on good fits only, does not recover it: the fits stay poor. A
+//! graph, and the length measurement, a quarter step every ten frames
+//! (in session 19, when this was measured, on good fits only), does not
+//! recover it in time: the fits stay poor. A
 //! UTKinect recording whose first skeleton stood 1.2 m tall was tracked as
 //! a 1.1 m person for 600 frames, the shoulders 15 cm and more too low in
 //! half of them.

@@ -194,7 +194,7 @@ pub struct TrackerParams {
     /// A person walking forwards with their back to the camera keeps it
     /// while the walk lasts. 0 disables it.
     pub front_every: usize,
-    /// Every this many frames, a good tracked fit's body lengths are
+    /// Every this many frames, a tracked fit's body lengths are
     /// measured afresh with its angles held, and moved a quarter of the way
     /// to that measurement when the frame then costs less (see the
     /// tracker's `lengths.rs`): the hip and shoulder joints, and the split

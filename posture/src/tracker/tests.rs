@@ -193,6 +193,8 @@ fn the_problems_single_batched_and_polishing_costs_agree() {
 #[test]
 fn measured_lengths_move_towards_a_bent_body_and_leave_a_fitted_one() {
     // Both hips and knees bent, thighs 12 % longer than the tracker thinks.
+    // The bent body costs twice the running mean of the frames before (a
+    // person sitting down after standing): it is measured all the same.
     // The default swarm: the measurement searches ten entries at once. The
     // nodes lie on the links' axes, so the fitness measures to the axes.
     let mut params = TrackerParams::default();
@@ -226,7 +228,7 @@ fn measured_lengths_move_towards_a_bent_body_and_leave_a_fitted_one() {
             rng: &mut t.rng,
         };
         let cost = search.fitness_of(&memory.size, &start);
-        memory.typical_cost = Some(cost * 2.0);
+        memory.typical_cost = Some(cost * 0.5);
         memory
             .clone()
             .candidate(start, cost, TrackStatus::Tracked, 0)
