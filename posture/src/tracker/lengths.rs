@@ -16,16 +16,18 @@
 //! frame for [`EAGER_FRAMES`] tracked frames.
 //!
 //! Every tracked frame is measured, also one that fits worse than the
-//! recent frames did. Those are the frames where the lengths show and
-//! matter: a person sitting down with a trunk 8 cm too long and thighs
-//! 6 cm too short (UTKinect's Kinect skeletons against an average adult)
-//! cannot be fitted well in any pose. Measuring only the frames that cost
-//! no more than the running mean kept such lengths for whole recordings;
-//! without that condition the suite's error drops from 7.54 to 7.43 cm
-//! (`benches/BENCHMARKS.md`, session 24). A wrong pose is guarded against
-//! by the rest: the angles are held, the lengths move a quarter step at
-//! most 15 % away, within [`SCALE_RANGE`], and only when the frame then
-//! costs less.
+//! recent frames did: those are often the frames where the body bends and
+//! its lengths show. Measuring only the frames that cost no more than the
+//! running mean moved the lengths less: on UTKinect s04_e01 the shoulder
+//! width now goes from 38.0 to 35.7 cm over the recording (36.5 with the
+//! old rule; the Kinect skeleton's 33.3), the shanks from 45.1 to 38.9
+//! (40.2; 38.2), and the suite's error drops from 7.54 to 7.43 cm
+//! (`benches/BENCHMARKS.md`, session 24). The split between trunk and
+//! thigh still does not move. A wrong pose is guarded against by the
+//! rest: the angles are held, the lengths move a quarter step at most
+//! 15 % away, within [`SCALE_RANGE`], and only when the frame then costs
+//! less.
+
 use super::layout::{scales_of, singles, Full, ROOT, SCALES};
 use super::memory::Candidate;
 use super::policy::improves;
