@@ -3,7 +3,7 @@
 use posture::fitness::{
     cost, cost_partial, Evidence, FitnessParams, NodeWeighting, PartialBase, Scratch,
 };
-use posture::{BackgroundModel, Joint, Pipeline, PipelineParams, TrackStatus};
+use posture::{BackgroundModel, Joint, Pipeline, PipelineParams, TrackStatus, TrackerParams};
 use posture_synth::{Bvh, RenderConfig, SyntheticScene};
 
 /// The bundled CMU walk (always in the repository).
@@ -405,13 +405,15 @@ fn a_person_walking_away_is_turned_about() {
 
 /// Mean over frames 30.. of the bundled walk of how far the fitted lower
 /// ankle is from the true lower ankle's height above the floor (metres),
-/// tracked with tracker seed `seed`.
-fn supporting_foot_lift(stance_weight: f32, seed: u64) -> f32 {
+/// tracked with tracker seed `seed`, the lengths measured while tracking
+/// every `length_every` frames (0: held at the initial step's).
+fn supporting_foot_lift(stance_weight: f32, seed: u64, length_every: usize) -> f32 {
     let scene = scene(70, 2);
     let floor = scene.floor_plane();
     let mut params = PipelineParams::default();
     params.tracker.seed = seed;
     params.tracker.fitness.stance_weight = stance_weight;
+    params.tracker.length_every = length_every;
     let mut p = pipeline_with(&scene, params);
     let lower = |l: glam::Vec3, r: glam::Vec3| floor.height(l).min(floor.height(r));
     let mut lifts = Vec::new();
@@ -438,13 +440,25 @@ fn supporting_foot_lift(stance_weight: f32, seed: u64) -> f32 {
 fn the_stance_term_puts_the_supporting_foot_on_the_floor() {
     // Three tracker seeds: one run's feet vary by a centimetre or two, as
     // much as the term changes them once the coverage term is smooth.
-    let mean = |w: f32| (21..24).map(|s| supporting_foot_lift(w, s)).sum::<f32>() / 3.0;
-    let with = mean(FitnessParams::default().stance_weight);
-    let without = mean(0.0);
-    eprintln!("supporting foot's height error (m): with {with}, without {without}");
-    // The term holds the lower ankle within 3 cm of the true one's height
-    // (its tolerance is 2 cm).
-    assert!(with < 0.03, "with the stance term: {with} m");
+    let mean = |w: f32, every: usize| {
+        (21..24)
+            .map(|s| supporting_foot_lift(w, s, every))
+            .sum::<f32>()
+            / 3.0
+    };
+    let weight = FitnessParams::default().stance_weight;
+    let every = TrackerParams::default().length_every;
+    // With the defaults the term holds the lower ankle within 3 cm of the
+    // true one's height (its tolerance is 2 cm).
+    let tracked = mean(weight, every);
+    eprintln!("supporting foot's height error (m), defaults: {tracked}");
+    assert!(tracked < 0.03, "with the stance term: {tracked} m");
+    // The term's own effect, with the lengths held: measured in every
+    // tracked frame (session 24), the shanks also move, and that brings a
+    // foot down too, by as much as the seeds spread.
+    let with = mean(weight, 0);
+    let without = mean(0.0, 0);
+    eprintln!("lengths held: with {with}, without {without}");
     assert!(with < without, "with {with} m, without {without} m");
 }
 
