@@ -20,6 +20,7 @@
 
 use glam::{Vec3, Vec3A};
 
+use super::layout::LEGS;
 use crate::body::{BodyModel, N_ANGLES, N_LENGTHS, N_ROOT};
 use crate::fitness::Evidence;
 use dh_skeleton::Joint;
@@ -131,7 +132,7 @@ pub(super) fn limb_proposals(
         let w = points[end.index()];
         let tip = points[body.extremity_point(limb)];
         let reach = (e - s).length() + (w - e).length() + (tip - w).length() * along;
-        let leg = limb >= 2;
+        let leg = LEGS.contains(&limb);
         let near: Vec<Vec3> = unexplained
             .iter()
             .copied()
