@@ -45,8 +45,8 @@ const GAP_SHARE: f32 = 0.75;
 const MOST_RAISE: f32 = 0.08;
 
 /// Length slots of the torso (l5) and the thigh (l7).
-const TORSO: usize = 4;
-const THIGH: usize = 6;
+pub(super) const TORSO: usize = 4;
+pub(super) const THIGH: usize = 6;
 
 /// Where the midline from `from` to `to` first leaves the silhouette for a
 /// gap (see [`GAP_SHARE`]): the distance from `from`, metres. `None` when

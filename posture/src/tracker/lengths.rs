@@ -22,16 +22,31 @@
 //! width now goes from 38.0 to 35.7 cm over the recording (36.5 with the
 //! old rule; the Kinect skeleton's 33.3), the shanks from 45.1 to 38.9
 //! (40.2; 38.2), and the suite's error drops from 7.54 to 7.43 cm
-//! (`benches/BENCHMARKS.md`, session 24). The split between trunk and
-//! thigh still does not move. A wrong pose is guarded against by the
-//! rest: the angles are held, the lengths move a quarter step at most
-//! 15 % away, within [`SCALE_RANGE`], and only when the frame then costs
-//! less.
+//! (`benches/BENCHMARKS.md`, session 24). A wrong pose is guarded
+//! against by the rest: the angles are held, the lengths move a quarter
+//! step at most 15 % away, within [`SCALE_RANGE`], and only when the frame
+//! then costs less.
+//!
+//! The split between trunk and thigh the swarm hardly moves: the hips of
+//! the Kinect recordings stayed about 5 cm below the skeleton's. So each
+//! measurement also tries the hips a few centimetres higher and lower
+//! along the trunk, the shoulders kept ([`Searcher::measure_hips`]), and
+//! steps a quarter of the way to the cheapest. On UTKinect that takes the
+//! hips from 5.2 to 3.5 cm below the Kinect's, and the suite from 7.43 to
+//! 7.34 cm; on the CMU clips, whose hips are a motion-capture rig's, it
+//! raises them 1.5 cm, to 1.8 cm above the rig's (4.34 to 4.42 cm). The
+//! eager measurements after a start without a T-pose do not move the
+//! hips: there the whole average-adult body is still being fitted, and
+//! moving the hips as well took the CMU clips from 5.09 to 5.64 cm
+//! without a T-pose (5.24 with the eager ones left out; all 63 runs 8.04
+//! to 8.06, the UTKinect labels 0.897 to 0.907).
 
+use super::hips::{THIGH, TORSO};
 use super::layout::{scales_of, singles, Full, ROOT, SCALES};
 use super::memory::Candidate;
 use super::policy::improves;
 use super::search::{Searcher, Stage};
+use super::size::BodySize;
 use super::TrackStatus;
 use crate::body::N_LENGTHS;
 use crate::Error;
@@ -60,6 +75,10 @@ const ROOT_SPREAD: f64 = 0.02;
 
 /// Spread of the swarm's start around each length scale.
 const SCALE_SPREAD: f64 = 0.04;
+
+/// The moves of the hips along the trunk that [`Searcher::measure_hips`]
+/// tries, metres (up positive).
+const HIP_MOVES: [f32; 6] = [-0.06, -0.04, -0.02, 0.02, 0.04, 0.06];
 
 impl Searcher<'_> {
     /// The tracked fit `fit`, with its lengths moved towards a measurement
@@ -108,10 +127,19 @@ impl Searcher<'_> {
         let stepped = step_towards(&start, &found.best);
         let c = self.fitness_of(&size, &stepped);
         evaluations += 1;
-        if !improves(c, fit.cost) {
+        let swarm = improves(c, fit.cost).then_some((stepped, c));
+        let (from, from_cost) = swarm.unwrap_or((fit.full, fit.cost));
+        // Not in the eager measurements after a start without the T-pose
+        // (see the module docs).
+        let split = if eager {
+            None
+        } else {
+            self.measure_hips(&size, &from, from_cost, &mut evaluations)
+        };
+        let Some((stepped, c)) = split.or(swarm) else {
             fit.evaluations = evaluations;
             return Ok(fit);
-        }
+        };
         let mut memory = fit.memory.clone();
         let scales = scales_of(&stepped);
         memory.scales = Some(scales);
@@ -121,6 +149,48 @@ impl Searcher<'_> {
             p2
         });
         Ok(kept)
+    }
+
+    /// The hips' height along the trunk measured as one coordinate: `full`
+    /// (costing `cost`) with its hips raised or lowered by each of
+    /// [`HIP_MOVES`] (the torso shortened and the thighs lengthened by as
+    /// much, the shoulders kept; see [`Searcher::hips_raised`]), and moved
+    /// [`LENGTH_STEP`] of the way to the cheapest when that step costs
+    /// less than `full`. The swarm of [`Searcher::measure_lengths`] has
+    /// the torso and thigh scales and the root free, but seldom finds that
+    /// coupled move among its ten entries; on Kinect recordings the hips
+    /// were fitted about 5 cm below the skeleton's for whole recordings.
+    /// `None` when no move costs less. Each fitness evaluation is counted
+    /// in `evaluations`.
+    pub(super) fn measure_hips(
+        &self,
+        size: &BodySize,
+        full: &Full,
+        cost: f32,
+        evaluations: &mut usize,
+    ) -> Option<(Full, f32)> {
+        let in_range = |f: &Full| {
+            [TORSO, THIGH].iter().all(|&l| {
+                let s = f64::from(f[SCALES + l]);
+                (SCALE_RANGE.0..=SCALE_RANGE.1).contains(&s)
+            })
+        };
+        let mut best: Option<(Full, f32)> = None;
+        for raise in HIP_MOVES {
+            let moved = self.hips_raised(size, full, raise);
+            if !in_range(&moved) {
+                continue;
+            }
+            let c = self.fitness_of(size, &moved);
+            *evaluations += 1;
+            if improves(c, best.map_or(cost, |b| b.1)) {
+                best = Some((moved, c));
+            }
+        }
+        let stepped = step_towards(full, &best?.0);
+        let c = self.fitness_of(size, &stepped);
+        *evaluations += 1;
+        improves(c, cost).then_some((stepped, c))
     }
 }
 

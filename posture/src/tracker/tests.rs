@@ -291,6 +291,89 @@ fn measured_lengths_move_towards_a_bent_body_and_leave_a_fitted_one() {
     }
 }
 
+#[test]
+fn the_hips_of_a_seated_body_are_measured_along_the_trunk() {
+    // Hips and knees bent, the true hips 4 cm higher on the trunk than the
+    // tracker's (the torso 4 cm shorter, the thighs 4 cm longer): standing
+    // straight that would not show, bent it does. Nodes on the links' axes.
+    let mut params = TrackerParams::default();
+    params.fitness.form = crate::fitness::FitnessForm::Axis;
+    let mut t = Tracker::new(params, Vec3::NEG_Y).expect("valid settings");
+    let mut q = [0.0; N_ANGLES];
+    for leg in [LIMBS[2], LIMBS[3]] {
+        q[leg[0]] = 1.1;
+        q[leg[3]] = 1.0;
+    }
+    let root = [0.0, 0.1, 3.0, 0.0, 0.0, 0.0];
+    t.set_pose(&q, &root).expect("finite pose");
+    let start = full_of(&t, &q, &root);
+    let size = t.memory.size;
+    let truth = {
+        let ev = evidence_of_full(&t, &start);
+        let search = Searcher {
+            engine: &t.engine,
+            ev: &ev,
+            rng: &mut t.rng,
+        };
+        search.hips_raised(&size, &start, 0.04)
+    };
+    let nodes = link_nodes(&t, &truth);
+    let ev = t
+        .evidence(&nodes, &vec![2; nodes.len()], None, None)
+        .expect("finite nodes");
+    let search = Searcher {
+        engine: &t.engine,
+        ev: &ev,
+        rng: &mut t.rng,
+    };
+    let cost = search.fitness_of(&size, &start);
+    let mut evaluations = 0;
+    let (moved, c) = search
+        .measure_hips(&size, &start, cost, &mut evaluations)
+        .expect("a cheaper height of the hips");
+    assert!(c < cost, "{c} against {cost}");
+    assert_eq!(evaluations, 7, "six moves and the step");
+    // A quarter of the way: the hips 1 cm higher, the shoulders kept.
+    let base = size.base_lengths;
+    let shorter = (start[SCALES + 4] - moved[SCALES + 4]) * base[4];
+    let longer = (moved[SCALES + 6] - start[SCALES + 6]) * base[6];
+    assert!((shorter - 0.01).abs() < 1e-4, "torso {shorter} m shorter");
+    assert!((longer - 0.01).abs() < 1e-4, "thighs {longer} m longer");
+    let shoulders = |f: &Full| t.engine.points_of(&size, f)[Joint::CenterShoulder.index()];
+    assert!(shoulders(&moved).distance(shoulders(&start)) < 1e-4);
+    // Hips where the nodes say: no move costs less.
+    let at_truth = search.fitness_of(&size, &truth);
+    let mut evaluations = 0;
+    assert!(search
+        .measure_hips(&size, &truth, at_truth, &mut evaluations)
+        .is_none());
+    // Through a due measurement the hips move too; through an eager one
+    // after a start without a T-pose they do not. The same swarm in both
+    // (the same random state), so the eager one differs only by the move.
+    let due = t
+        .memory
+        .clone()
+        .candidate(start, cost, TrackStatus::Tracked, 0);
+    let mut eager = due.clone();
+    eager.memory.since_lengths = 0;
+    eager.memory.eager_lengths = 1;
+    let mut due = due;
+    due.memory.since_lengths = usize::MAX;
+    let measured = |fit: memory::Candidate| {
+        let mut rng = t.rng.clone();
+        let mut search = Searcher {
+            engine: &t.engine,
+            ev: &ev,
+            rng: &mut rng,
+        };
+        search.measure_lengths(fit).expect("a search")
+    };
+    let (due, eager) = (measured(due), measured(eager));
+    assert_eq!(due.evaluations, eager.evaluations + 7, "the hips' moves");
+    let torso = |f: &memory::Candidate| f.full[SCALES + 4];
+    assert!(torso(&due) < torso(&eager), "the hips raised only when due");
+}
+
 /// A tracker of `params` with the axis form of the fitness that last saw
 /// [`pose`] facing the camera (heading 0, no tilt), the evidence of that
 /// pose, and its full parameter vector.
