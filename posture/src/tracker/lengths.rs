@@ -13,7 +13,8 @@
 //! noisy frame moves them little; a frame that cannot tell (standing
 //! straight) finds no cheaper lengths and leaves them. After a start
 //! without a T-pose (an average adult's lengths) they are measured every
-//! frame for [`EAGER_FRAMES`] tracked frames.
+//! frame for [`EAGER_FRAMES`] tracked frames, and the head's length with
+//! them ([`HEAD`]).
 //!
 //! Every tracked frame is measured, also one that fits worse than the
 //! recent frames did: those are often the frames where the body bends and
@@ -62,8 +63,20 @@ const SEARCH_REACH: f64 = 0.15;
 pub(super) const SCALE_RANGE: (f64, f64) = (0.7, 1.45);
 
 /// The length slots measured while tracking: all but the head's (l1), which
-/// only the head's few nodes show.
+/// only the head's few nodes show. The eager measurements take the head's
+/// too ([`HEAD`]).
 const MEASURED: [usize; 7] = [1, 2, 3, 4, 5, 6, 7];
+
+/// The head's length slot (l1), measured in the eager measurements after
+/// a start with an average adult's lengths. A T-pose measures it in the
+/// initial step; without one it stayed the average adult's, short of where
+/// a Kinect puts its head joint (UTKinect s03_e02: 20.8 cm from the
+/// shoulders' centre against the skeleton's 29.4), and the fit raised the
+/// shoulders to bring the head up to its nodes: the trunk 45.3 cm against
+/// 37.5. Measured in those 30 frames the head comes to 23.4 and the trunk
+/// to 43.0, and the suite without a T-pose goes from 8.06 to 7.95 cm
+/// (`benches/BENCHMARKS.md`, session 25).
+const HEAD: usize = 0;
 
 /// Measurements, after a start with an average adult's lengths, made every
 /// frame rather than every `length_every` (no T-pose measured them; a short
@@ -100,6 +113,9 @@ impl Searcher<'_> {
         let start = fit.full;
         let mut free = singles(ROOT..ROOT + 3);
         free.extend(singles(MEASURED.iter().map(|&l| SCALES + l)));
+        if eager {
+            free.push(vec![SCALES + HEAD]);
+        }
         let lo_hi = |i: usize| -> (f64, f64) {
             let c = f64::from(start[i]);
             if i >= SCALES {

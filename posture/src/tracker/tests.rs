@@ -374,6 +374,55 @@ fn the_hips_of_a_seated_body_are_measured_along_the_trunk() {
     assert!(torso(&due) < torso(&eager), "the hips raised only when due");
 }
 
+#[test]
+fn the_eager_measurements_also_measure_the_head() {
+    // A head 30 % longer than the tracker's, nodes on the links' axes: the
+    // eager measurements after a start without a T-pose lengthen the head,
+    // the due ones later leave it as it is.
+    let mut params = TrackerParams::default();
+    params.fitness.form = crate::fitness::FitnessForm::Axis;
+    let mut t = Tracker::new(params, Vec3::NEG_Y).expect("valid settings");
+    let (q, root) = pose();
+    let root = [root[0], root[1], root[2], 0.0, 0.0, 0.0];
+    t.set_pose(&q, &root).expect("finite pose");
+    let start = full_of(&t, &q, &root);
+    let mut truth = start;
+    truth[SCALES] *= 1.3;
+    // The links' nodes stop short of their ends; the head's part beyond
+    // the tracker's head gets nodes of its own.
+    let mut nodes = link_nodes(&t, &truth);
+    let top = |f: &Full| t.engine.points_of(&t.memory.size, f)[Joint::Head.index()];
+    let (short, long) = (top(&start), top(&truth));
+    nodes.extend((0..4).map(|k| short.lerp(long, (k + 1) as f32 / 4.0)));
+    let ev = t
+        .evidence(&nodes, &vec![2; nodes.len()], None, None)
+        .expect("finite nodes");
+    let first = tracked_candidate(&mut t, &ev, start);
+    let measured = |t: &mut Tracker, mut fit: memory::Candidate, eager: usize| {
+        for _ in 0..6 {
+            fit.memory.since_lengths = usize::MAX;
+            fit.memory.eager_lengths = eager;
+            let mut search = Searcher {
+                engine: &t.engine,
+                ev: &ev,
+                rng: &mut t.rng,
+            };
+            fit = search.measure_lengths(fit).expect("a search");
+        }
+        fit
+    };
+    let head = |f: &memory::Candidate| f.full[SCALES];
+    let due = measured(&mut t, first.clone(), 0);
+    assert_eq!(head(&due), head(&first), "a due measurement keeps the head");
+    let eager = measured(&mut t, first.clone(), 1);
+    assert!(
+        head(&eager) > head(&first) + 0.03,
+        "head scale {}",
+        head(&eager)
+    );
+    assert_eq!(eager.memory.scales.expect("scales")[0], head(&eager));
+}
+
 /// A tracker of `params` with the axis form of the fitness that last saw
 /// [`pose`] facing the camera (heading 0, no tilt), the evidence of that
 /// pose, and its full parameter vector.
