@@ -190,13 +190,10 @@ fn the_problems_single_batched_and_polishing_costs_agree() {
     }
 }
 
-#[test]
-fn measured_lengths_move_towards_a_bent_body_and_leave_a_fitted_one() {
-    // Both hips and knees bent, thighs 12 % longer than the tracker thinks.
-    // The bent body costs twice the running mean of the frames before (a
-    // person sitting down after standing): it is measured all the same.
-    // The default swarm: the measurement searches ten entries at once. The
-    // nodes lie on the links' axes, so the fitness measures to the axes.
+/// A tracker whose fitness measures to the links' axes, set to a seated
+/// pose (both hips and knees bent, 3 m from the camera): the pose's angles
+/// and root with it.
+fn seated_tracker() -> (Tracker, [f32; N_ANGLES], [f32; N_ROOT]) {
     let mut params = TrackerParams::default();
     params.fitness.form = crate::fitness::FitnessForm::Axis;
     let mut t = Tracker::new(params, Vec3::NEG_Y).expect("valid settings");
@@ -207,6 +204,17 @@ fn measured_lengths_move_towards_a_bent_body_and_leave_a_fitted_one() {
     }
     let root = [0.0, 0.1, 3.0, 0.0, 0.0, 0.0];
     t.set_pose(&q, &root).expect("finite pose");
+    (t, q, root)
+}
+
+#[test]
+fn measured_lengths_move_towards_a_bent_body_and_leave_a_fitted_one() {
+    // Both hips and knees bent, thighs 12 % longer than the tracker thinks.
+    // The bent body costs twice the running mean of the frames before (a
+    // person sitting down after standing): it is measured all the same.
+    // The default swarm: the measurement searches ten entries at once. The
+    // nodes lie on the links' axes, so the fitness measures to the axes.
+    let (mut t, q, root) = seated_tracker();
     let mut truth = full_of(&t, &q, &root);
     truth[SCALES + 6] *= 1.12;
     let points = t.engine.points_of(&t.memory.size, &truth);
@@ -296,16 +304,7 @@ fn the_hips_of_a_seated_body_are_measured_along_the_trunk() {
     // Hips and knees bent, the true hips 4 cm higher on the trunk than the
     // tracker's (the torso 4 cm shorter, the thighs 4 cm longer): standing
     // straight that would not show, bent it does. Nodes on the links' axes.
-    let mut params = TrackerParams::default();
-    params.fitness.form = crate::fitness::FitnessForm::Axis;
-    let mut t = Tracker::new(params, Vec3::NEG_Y).expect("valid settings");
-    let mut q = [0.0; N_ANGLES];
-    for leg in [LIMBS[2], LIMBS[3]] {
-        q[leg[0]] = 1.1;
-        q[leg[3]] = 1.0;
-    }
-    let root = [0.0, 0.1, 3.0, 0.0, 0.0, 0.0];
-    t.set_pose(&q, &root).expect("finite pose");
+    let (mut t, q, root) = seated_tracker();
     let start = full_of(&t, &q, &root);
     let size = t.memory.size;
     let truth = {
