@@ -4,6 +4,7 @@
 
 use pso::{Bounds, Problem};
 
+use super::hips::{THIGH, TORSO};
 use super::layout::{singles, Full, LIMBS, ROOT, SCALES};
 use super::problem::{MotionPrior, PoseProblem};
 use super::*;
@@ -334,8 +335,8 @@ fn the_hips_of_a_seated_body_are_measured_along_the_trunk() {
     assert_eq!(evaluations, 7, "six moves and the step");
     // A quarter of the way: the hips 1 cm higher, the shoulders kept.
     let base = size.base_lengths;
-    let shorter = (start[SCALES + 4] - moved[SCALES + 4]) * base[4];
-    let longer = (moved[SCALES + 6] - start[SCALES + 6]) * base[6];
+    let shorter = (start[SCALES + TORSO] - moved[SCALES + TORSO]) * base[TORSO];
+    let longer = (moved[SCALES + THIGH] - start[SCALES + THIGH]) * base[THIGH];
     assert!((shorter - 0.01).abs() < 1e-4, "torso {shorter} m shorter");
     assert!((longer - 0.01).abs() < 1e-4, "thighs {longer} m longer");
     let shoulders = |f: &Full| t.engine.points_of(&size, f)[Joint::CenterShoulder.index()];
@@ -369,7 +370,7 @@ fn the_hips_of_a_seated_body_are_measured_along_the_trunk() {
     };
     let (due, eager) = (measured(due), measured(eager));
     assert_eq!(due.evaluations, eager.evaluations + 7, "the hips' moves");
-    let torso = |f: &memory::Candidate| f.full[SCALES + 4];
+    let torso = |f: &memory::Candidate| f.full[SCALES + TORSO];
     assert!(torso(&due) < torso(&eager), "the hips raised only when due");
 }
 
